@@ -1,0 +1,158 @@
+"""The ``fecontact`` command line.
+
+Exit codes: 0 success, 2 bad input (one line naming the field and what is allowed;
+nothing written), 3 the model could not be solved (one line saying where and why).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from . import __version__
+from .config import load_parameters, save_parameters
+from .errors import InputError, SolverError
+from .parameters import MUSCLES, REFERENCE_MUSCLE, ShoulderParameters
+
+EXIT_OK, EXIT_INPUT, EXIT_SOLVER = 0, 2, 3
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, with its errors reduced to one line (and exit code 2)."""
+
+    def error(self, message):
+        raise InputError(self.prog, message)
+
+
+def _ratio(text: str) -> tuple[str, float]:
+    name, sep, value = text.partition("=")
+    name = name.strip()
+    if not sep:
+        raise InputError("--ratio", f"{text!r}: expected NAME=VALUE, e.g. SS=0.4")
+    if name not in MUSCLES:
+        raise InputError("--ratio", f"unknown muscle {name!r}; allowed: {', '.join(MUSCLES)}")
+    try:
+        return name, float(value)
+    except ValueError:
+        raise InputError("--ratio", f"{text!r}: {value!r} is not a number") from None
+
+
+def _muscle_list(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    for n in names:
+        if n not in MUSCLES:
+            allowed = ", ".join(m for m in MUSCLES if m != REFERENCE_MUSCLE)
+            raise InputError("--deficient", f"unknown muscle {n!r}; allowed: {allowed}")
+    return names
+
+
+def _add_parameter_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--config", metavar="FILE.toml",
+                   help="parameters overriding seed 001 Table A1 (see `fecontact config`)")
+    p.add_argument("--hand-mass", type=float, metavar="KG",
+                   help="handheld mass in kg at the hand distance (default 0)")
+    p.add_argument("--deficient", default="", metavar="SS,SC,IS",
+                   help="comma-separated deficient muscles: their ratios are set to zero")
+    p.add_argument("--ratio", action="append", default=[], metavar="NAME=VALUE",
+                   help="override a muscle ratio r_K = F_K / F_MD (repeatable), e.g. --ratio SS=0.4")
+
+
+def _parameters(args) -> ShoulderParameters:
+    params = load_parameters(args.config) if args.config else ShoulderParameters()
+    if args.hand_mass is not None:
+        try:
+            params = params.replace(hand_mass_kg=args.hand_mass)
+        except InputError as err:
+            raise InputError("--hand-mass", err.problem) from None
+    if args.ratio:
+        params = params.with_ratios(**dict(_ratio(r) for r in args.ratio))
+    if args.deficient:
+        params = params.with_deficient(_muscle_list(args.deficient))
+    return params
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="fecontact", description=(
+        "Glenohumeral biomechanics: 2D shoulder abduction with the algebraic ball-socket "
+        "model of Terrier et al. 2008 (finite-element models to follow). Units: mm, N, "
+        "MPa, s; angles in degrees."))
+    parser.add_argument("--version", action="version", version=f"fecontact {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    sw = sub.add_parser("sweep", help="run an abduction sweep and write table, metadata, figures",
+                        description="Run a model over total abduction angles FROM, FROM+STEP, ... "
+                        "TO (degrees, within [0, 180]) and write OUT/sweep.csv (SPEC section 6 "
+                        "columns), OUT/sweep.json (model, parameters, version, timings) and "
+                        "figures OUT/forces.png and OUT/contact_angle.png.")
+    sw.add_argument("--model", default="algebraic", choices=["algebraic", "bs", "ac"],
+                    help="algebraic: closed-form ball-socket (S1); bs, ac: finite-element "
+                    "ball-socket and articular contact (not yet available)")
+    sw.add_argument("--from", dest="start", type=float, default=0.0, metavar="DEG",
+                    help="first abduction angle (default 0)")
+    sw.add_argument("--to", dest="stop", type=float, default=180.0, metavar="DEG",
+                    help="last abduction angle (default 180)")
+    sw.add_argument("--step", type=float, default=1.0, metavar="DEG", help="angle step (default 1)")
+    _add_parameter_options(sw)
+    sw.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    sw.add_argument("--force", action="store_true", help="overwrite results already in DIR")
+    sw.add_argument("--no-figures", action="store_true", help="write the table and metadata only")
+
+    cf = sub.add_parser("config", help="write the parameters (defaults or FILE plus options) as TOML",
+                        description="Write every parameter as a TOML file to start a config from.")
+    _add_parameter_options(cf)
+    cf.add_argument("--out", required=True, metavar="FILE.toml", help="file to write")
+    cf.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    return parser
+
+
+def _cmd_sweep(args) -> int:
+    from .io import prepare_output
+    from .sweep import SWEEP_FILES, run_sweep, summary, sweep_angles, write_sweep
+
+    t0 = time.perf_counter()
+    angles = sweep_angles(args.start, args.stop, args.step)
+    params = _parameters(args)
+    prepare_output(args.out, SWEEP_FILES, args.force)     # refuse before computing
+    table, meta = run_sweep(args.model, params, angles)
+    meta["command"] = " ".join(["fecontact"] + sys.argv[1:])
+    out = write_sweep(args.out, args.model, table, meta, figures=not args.no_figures,
+                      force=args.force)
+    print(summary(args.model, table), end="")
+    print(f"written to {out} in {time.perf_counter() - t0:.2f} s")
+    return EXIT_OK
+
+
+def _cmd_config(args) -> int:
+    from pathlib import Path
+
+    params = _parameters(args)
+    path = Path(args.out)
+    if path.exists() and not args.force:
+        raise InputError("--out", f"{path} exists; pass --force to overwrite it")
+    save_parameters(params, path)
+    print(f"parameters written to {path}")
+    return EXIT_OK
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return EXIT_INPUT
+        return {"sweep": _cmd_sweep, "config": _cmd_config}[args.command](args)
+    except InputError as err:
+        print(f"fecontact: error: {err}", file=sys.stderr)
+        return EXIT_INPUT
+    except SolverError as err:
+        print(f"fecontact: solver failure: {err}", file=sys.stderr)
+        return EXIT_SOLVER
+    except OSError as err:
+        print(f"fecontact: error: {err.filename or ''}: {err.strerror}", file=sys.stderr)
+        return EXIT_INPUT
+
+
+if __name__ == "__main__":
+    sys.exit(main())

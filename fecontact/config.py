@@ -1,0 +1,102 @@
+"""Parameters to and from TOML files.
+
+A file overrides the defaults field by field: top-level keys are the scalar fields of
+ShoulderParameters, ``[muscles.NAME]`` tables override fields of one muscle. A muscle
+without wrapping has no ``wrap_radius_mm`` key in a saved file; ``wrap_radius_mm =
+"none"`` removes a default wrap circle.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import tomllib
+from pathlib import Path
+
+import tomli_w
+
+from .errors import InputError
+from .parameters import MUSCLES, Muscle2D, ShoulderParameters
+
+_SCALARS = [f.name for f in dataclasses.fields(ShoulderParameters) if f.name != "muscles"]
+_MUSCLE_FIELDS = [f.name for f in dataclasses.fields(Muscle2D)]
+
+
+def parameters_from_mapping(data: dict, base: ShoulderParameters | None = None) -> ShoulderParameters:
+    """Apply a mapping (as read from TOML) on top of ``base`` (default: Table A1)."""
+    base = base or ShoulderParameters()
+    if not isinstance(data, dict):
+        raise InputError("config", "expected a table of parameters")
+    changes = {}
+    for key, value in data.items():
+        if key == "muscles":
+            changes["muscles"] = _muscles_from_mapping(value, base.muscles)
+        elif key in _SCALARS:
+            changes[key] = value
+        else:
+            raise InputError(key, f"unknown parameter; allowed: muscles, {', '.join(_SCALARS)}")
+    return dataclasses.replace(base, **changes)
+
+
+def _muscles_from_mapping(data, base: dict[str, Muscle2D]) -> dict[str, Muscle2D]:
+    if not isinstance(data, dict):
+        raise InputError("muscles", f"expected tables [muscles.NAME] with NAME in {', '.join(MUSCLES)}")
+    muscles = dict(base)
+    for name, fields in data.items():
+        if name not in MUSCLES:
+            raise InputError(f"muscles.{name}", f"unknown muscle; allowed: {', '.join(MUSCLES)}")
+        if not isinstance(fields, dict):
+            raise InputError(f"muscles.{name}", f"expected a table with keys {', '.join(_MUSCLE_FIELDS)}")
+        for key in fields:
+            if key not in _MUSCLE_FIELDS:
+                raise InputError(f"muscles.{name}.{key}", f"unknown field; allowed: {', '.join(_MUSCLE_FIELDS)}")
+        fields = dict(fields)
+        if fields.get("wrap_radius_mm") == "none":
+            fields["wrap_radius_mm"] = None
+        muscles[name] = dataclasses.replace(base[name], **fields)
+    return muscles
+
+
+def parameters_to_mapping(params: ShoulderParameters) -> dict:
+    """A TOML-ready mapping of every parameter (round-trips through the loader)."""
+    out = {k: getattr(params, k) for k in _SCALARS}
+    out["muscles"] = {}
+    for name, m in params.muscles.items():
+        d = {"origin_mm": list(m.origin_mm), "insertion_mm": list(m.insertion_mm), "ratio": m.ratio}
+        if m.wrap_radius_mm is not None:
+            d["wrap_radius_mm"] = m.wrap_radius_mm
+            d["wrap_sense"] = m.wrap_sense
+        out["muscles"][name] = d
+    return out
+
+
+def read_toml(path) -> dict:
+    """Read a TOML file; a missing or malformed file raises InputError naming it."""
+    path = Path(path)
+    try:
+        with open(path, "rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError:
+        raise InputError("config", f"{path}: no such file") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+        raise InputError("config", f"{path}: not valid TOML ({err})") from None
+    except OSError as err:
+        raise InputError("config", f"{path}: cannot be read ({err.strerror})") from None
+
+
+def load_parameters(path, base: ShoulderParameters | None = None) -> ShoulderParameters:
+    """Parameters from a TOML file, on top of ``base``; errors name the file and field."""
+    data = read_toml(path)
+    try:
+        return parameters_from_mapping(data, base)
+    except InputError as err:
+        raise InputError(f"{path}: {err.field}", err.problem) from None
+
+
+def save_parameters(params: ShoulderParameters, path) -> None:
+    """Write every parameter to a TOML file (atomically)."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as fh:
+        tomli_w.dump(parameters_to_mapping(params), fh)
+    os.replace(tmp, path)

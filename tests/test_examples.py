@@ -1,0 +1,25 @@
+"""Every example is also a test: it runs, exits 0, and prints the numbers it promises."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = sorted((Path(__file__).parents[1] / "examples").glob("*.py"))
+
+
+@pytest.mark.parametrize("script", EXAMPLES, ids=[p.name for p in EXAMPLES])
+def test_example_runs(script, tmp_path):
+    proc = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip()
+
+
+def test_handheld_example_numbers(tmp_path):
+    script = next(p for p in EXAMPLES if p.name == "handheld_load.py")
+    out = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
+                         text=True, check=True).stdout.splitlines()
+    ten = [float(v) for v in out[-1].split()]
+    assert ten[0] == 10.0 and abs(ten[1] - 1160) < 12 and abs(ten[2] - 3800) < 40
