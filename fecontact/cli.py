@@ -58,6 +58,13 @@ def _add_parameter_options(p: argparse.ArgumentParser) -> None:
                    help="override a muscle ratio r_K = F_K / F_MD (repeatable), e.g. --ratio SS=0.4")
 
 
+def _fe_parameters(args):
+    """The [fe] table of the config file (defaults: fe_parameters.FEParameters)."""
+    from .config import load_fe_parameters
+
+    return load_fe_parameters(args.config) if args.config else None
+
+
 def _parameters(args) -> ShoulderParameters:
     params = load_parameters(args.config) if args.config else ShoulderParameters()
     if args.hand_mass is not None:
@@ -86,8 +93,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "columns), OUT/sweep.json (model, parameters, version, timings) and "
                         "figures OUT/forces.png and OUT/contact_angle.png.")
     sw.add_argument("--model", default="algebraic", choices=["algebraic", "bs", "ac"],
-                    help="algebraic: closed-form ball-socket (S1); bs, ac: finite-element "
-                    "ball-socket and articular contact (not yet available)")
+                    help="algebraic: closed-form ball-socket (S1); bs: finite-element "
+                    "ball-socket (S2); ac: finite-element articular contact (S3, not yet available)")
     sw.add_argument("--from", dest="start", type=float, default=0.0, metavar="DEG",
                     help="first abduction angle (default 0)")
     sw.add_argument("--to", dest="stop", type=float, default=180.0, metavar="DEG",
@@ -114,12 +121,17 @@ def _cmd_sweep(args) -> int:
     angles = sweep_angles(args.start, args.stop, args.step)
     params = _parameters(args)
     prepare_output(args.out, SWEEP_FILES, args.force)     # refuse before computing
-    table, meta = run_sweep(args.model, params, angles)
+    fe = _fe_parameters(args)
+    table, meta = run_sweep(args.model, params, angles, fe, progress=sys.stderr.isatty())
     meta["command"] = " ".join(["fecontact"] + sys.argv[1:])
     out = write_sweep(args.out, args.model, table, meta, figures=not args.no_figures,
                       force=args.force)
     print(summary(args.model, table), end="")
     print(f"written to {out} in {time.perf_counter() - t0:.2f} s")
+    if not meta.get("success", True):
+        print(f"fecontact: solver failure: {meta['message']} (the converged angles are kept "
+              f"in {out})", file=sys.stderr)
+        return EXIT_SOLVER
     return EXIT_OK
 
 

@@ -16,6 +16,7 @@ from pathlib import Path
 import tomli_w
 
 from .errors import InputError
+from .fe_parameters import FEParameters
 from .parameters import MUSCLES, Muscle2D, ShoulderParameters
 
 _SCALARS = [f.name for f in dataclasses.fields(ShoulderParameters) if f.name != "muscles"]
@@ -29,12 +30,14 @@ def parameters_from_mapping(data: dict, base: ShoulderParameters | None = None) 
         raise InputError("config", "expected a table of parameters")
     changes = {}
     for key, value in data.items():
+        if key == "fe":
+            continue                                   # read by load_fe_parameters
         if key == "muscles":
             changes["muscles"] = _muscles_from_mapping(value, base.muscles)
         elif key in _SCALARS:
             changes[key] = value
         else:
-            raise InputError(key, f"unknown parameter; allowed: muscles, {', '.join(_SCALARS)}")
+            raise InputError(key, f"unknown parameter; allowed: muscles, fe, {', '.join(_SCALARS)}")
     return dataclasses.replace(base, **changes)
 
 
@@ -55,6 +58,28 @@ def _muscles_from_mapping(data, base: dict[str, Muscle2D]) -> dict[str, Muscle2D
             fields["wrap_radius_mm"] = None
         muscles[name] = dataclasses.replace(base[name], **fields)
     return muscles
+
+
+def fe_parameters_from_mapping(data) -> FEParameters:
+    """The ``[fe]`` table: fields of FEParameters, each validated."""
+    if not isinstance(data, dict):
+        raise InputError("fe", "expected a table [fe]")
+    allowed = [f.name for f in dataclasses.fields(FEParameters)]
+    for key in data:
+        if key not in allowed:
+            raise InputError(f"fe.{key}", f"unknown field; allowed: {', '.join(allowed)}")
+    try:
+        return FEParameters(**data)
+    except InputError as err:
+        raise InputError(f"fe.{err.field}", err.problem) from None
+
+
+def load_fe_parameters(path) -> FEParameters:
+    data = read_toml(path)
+    try:
+        return fe_parameters_from_mapping(data.get("fe", {}))
+    except InputError as err:
+        raise InputError(f"{path}: {err.field}", err.problem) from None
 
 
 def parameters_to_mapping(params: ShoulderParameters) -> dict:

@@ -3,6 +3,7 @@ writes (table, metadata, figures)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import platform
 import time
@@ -13,6 +14,7 @@ import numpy as np
 from . import __version__
 from .config import parameters_to_mapping
 from .errors import InputError
+from .fe_parameters import FEParameters
 from .io import ensure_dir, prepare_output, write_json, write_table
 from .models.algebraic import ANGLE_RANGE_DEG, solve_algebraic
 from .muscle_lines import wrap_switch_angle
@@ -37,17 +39,31 @@ def sweep_angles(start: float, stop: float, step: float) -> np.ndarray:
     return start + step * np.arange(n)
 
 
-def run_sweep(model: str, params: ShoulderParameters, angles) -> tuple[dict, dict]:
+def run_sweep(model: str, params: ShoulderParameters, angles, fe: FEParameters | None = None,
+              progress: bool = False) -> tuple[dict, dict]:
     """Run ``model`` at ``angles`` (deg): returns the table (SPEC section 6 columns) and
-    metadata (model, every parameter, version, timings)."""
+    metadata (model, every parameter, version, timings; FE: iterations, solver message).
+    A finite-element run that stops early returns the converged rows with
+    ``meta["success"] = False`` and the reason in ``meta["message"]``."""
     if model not in MODELS:
         raise InputError("--model", f"{model!r} is not one of {', '.join(MODELS)}")
-    if model != "algebraic":
-        raise InputError("--model", f"the finite-element model {model!r} is not available in "
-                         f"fecontact {__version__} yet; allowed now: algebraic")
+    if model == "ac":
+        raise InputError("--model", f"the articular-contact model is not available in "
+                         f"fecontact {__version__} yet; allowed now: algebraic, bs")
     t0 = time.perf_counter()
-    result = solve_algebraic(params, angles)
-    table = result.table()
+    extra = {}
+    if model == "algebraic":
+        table = solve_algebraic(params, angles).table()
+    else:
+        fe = fe or FEParameters()
+        sweep = _fe_sweep(model, params, fe, angles, progress)
+        table = sweep.table(params.body_weight_N)
+        extra = {"success": sweep.success, "message": sweep.message, "failed_at_deg": sweep.failed_at,
+                 "total_newton_iterations": sweep.iterations,
+                 "fe_parameters": dataclasses.asdict(fe),
+                 "max_stabilization_force_N": float(max(table.get("stabilization_max_N", [0.0]).max(),
+                                                        table.get("adaptive_stabilization_max_N", [0.0]).max()))
+                 if table else 0.0}
     wall = time.perf_counter() - t0
     meta = {
         "model": model,
@@ -62,12 +78,39 @@ def run_sweep(model: str, params: ShoulderParameters, angles) -> tuple[dict, dic
                                      if params.muscles[m].wrap_radius_mm is not None},
         "columns": columns_for(model),
         "timings_s": {"solve": wall},
+        "success": True,
+        "message": "solved",
     }
+    meta.update(extra)
     return table, meta
+
+
+def _fe_sweep(model, params, fe, angles, progress):
+    from .models.shoulder_fe import ShoulderFE
+
+    built = ShoulderFE(params, fe, head="pinned" if model == "bs" else "free")
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(angles), unit="angle", desc=f"{model} sweep", leave=False)
+
+    def tick(row):
+        if bar is not None:
+            bar.set_postfix_str(f"alpha={row['alpha_deg']:g} it={row['iterations']}")
+            bar.update(1)
+
+    try:
+        return built.sweep(np.asarray(angles, dtype=float), on_step=tick)
+    finally:
+        if bar is not None:
+            bar.close()
 
 
 def summary(model: str, table: dict) -> str:
     """A few lines on what a sweep found: peak forces, contact-angle range, edge loading."""
+    if not table:
+        return f"model {model}: no angle converged\n"
     a = table["alpha_deg"]
     i = int(np.nanargmax(table["F_GH_BW"]))
     beta = table["contact_angle_deg"]
@@ -80,7 +123,10 @@ def summary(model: str, table: dict) -> str:
         ("edge loading (|beta| > 33 deg) at " + f"{edge.size} angles, {edge.min():g} to {edge.max():g} deg"
          if edge.size else "no edge loading: the contact stays inside the rims"),
     ]
-    if "translation_mm" in table:
+    if "iterations" in table:
+        lines.append(f"Newton iterations {int(table['iterations'].sum())} "
+                     f"({table['iterations'].mean():.1f} per angle)")
+    if "translation_mm" in table and model == "ac":
         t = table["translation_mm"]
         lines.append(f"head translation {np.nanmin(t):.2f} to {np.nanmax(t):.2f} mm (+ superior)")
     return "\n".join(lines) + "\n"
@@ -93,9 +139,10 @@ def write_sweep(out_dir, model: str, table: dict, meta: dict, figures: bool = Tr
 
     out = ensure_dir(prepare_output(out_dir, SWEEP_FILES, force))
     t0 = time.perf_counter()
-    write_table(out / "sweep.csv", table, columns_for(model))
-    (out / "summary.txt").write_text(summary(model, table))
-    if figures:
+    write_table(out / "sweep.csv", table, columns_for(model)) if table else None
+    text = summary(model, table) + ("" if meta.get("success", True) else f"stopped: {meta['message']}\n")
+    (out / "summary.txt").write_text(text)
+    if figures and table:
         plot_forces(table, out / "forces.png", title=f"{model} model")
         plot_contact_angle(table, out / "contact_angle.png", title=f"{model} model")
     meta = dict(meta, timings_s=dict(meta["timings_s"], write=time.perf_counter() - t0))

@@ -1,0 +1,124 @@
+"""One unknown vector with named blocks, and the coupled system that sums its components.
+
+The DOF map owns the layout; components ask for their indices once. Assembly gathers every
+component's terms (pulling point terms back to DOFs) into the residual and one sparse
+Jacobian whose CSR pattern is computed once and reused while the triplet structure stays
+the same (components emit a fixed structure, e.g. contact rows in both states).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+
+from .contribution import DofTerms, PointTerms, pull_back
+from .points import PointSet
+
+
+class DofMap:
+    """Named contiguous blocks of the unknown vector."""
+
+    def __init__(self):
+        self.blocks: dict[str, np.ndarray] = {}
+        self.size = 0
+
+    def add(self, name: str, size: int) -> np.ndarray:
+        if name in self.blocks:
+            raise ValueError(f"DOF block {name!r} exists")
+        idx = np.arange(self.size, self.size + size, dtype=np.int64)
+        self.blocks[name] = idx
+        self.size += size
+        return idx
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.blocks[name]
+
+    def owner(self, dof: int) -> str:
+        """The block name that holds global DOF ``dof`` (for messages)."""
+        for name, idx in self.blocks.items():
+            if len(idx) and idx[0] <= dof <= idx[-1]:
+                return f"{name}[{dof - idx[0]}]"
+        return f"dof {dof}"
+
+
+@dataclass
+class State:
+    """What a component sees: the unknowns, the point positions and the load step."""
+
+    u: np.ndarray
+    x: np.ndarray
+    step: Any
+
+
+class TripletAssembler:
+    """COO triplets -> CSR, with the pattern (and the triplet -> entry map) cached."""
+
+    def __init__(self, n: int):
+        self.n = n
+        self._rows = self._cols = None
+
+    def __call__(self, rows, cols, vals) -> sp.csr_matrix:
+        if self._rows is None or len(rows) != len(self._rows) or not (
+                np.array_equal(rows, self._rows) and np.array_equal(cols, self._cols)):
+            key = rows * self.n + cols
+            uniq, self._inv = np.unique(key, return_inverse=True)
+            self._indices = (uniq % self.n).astype(np.int32)
+            self._indptr = np.searchsorted(uniq // self.n, np.arange(self.n + 1)).astype(np.int32)
+            self._rows, self._cols = rows.copy(), cols.copy()
+        data = np.bincount(self._inv, weights=vals, minlength=len(self._indices))
+        return sp.csr_matrix((data, self._indices, self._indptr), shape=(self.n, self.n))
+
+
+class System:
+    """The coupled problem: R(u) = sum of component residuals, K = dR/du.
+
+    ``fixed``: DOFs prescribed by Dirichlet conditions (their values live in u);
+    ``weights``: per-DOF factors that make residual entries comparable to forces (N) in the
+    convergence test (e.g. 1/length for moment rows).
+    """
+
+    def __init__(self, dofmap: DofMap, points: PointSet, components, fixed=(), weights=None):
+        self.dofmap = dofmap
+        self.points = points.freeze() if points.X0 is None else points
+        self.components = list(components)
+        self.n = dofmap.size
+        self.fixed = np.unique(np.asarray(fixed, dtype=np.int64))
+        self.free = np.setdiff1d(np.arange(self.n), self.fixed)
+        self.weights = np.ones(self.n) if weights is None else np.asarray(weights, dtype=float)
+        self._assembler = TripletAssembler(self.n)
+
+    def state(self, u, step) -> State:
+        return State(u, self.points.positions(u), step)
+
+    def terms(self, u, step) -> list[DofTerms]:
+        st = self.state(u, step)
+        jac = curv = None
+        out = []
+        for comp in self.components:
+            t = comp.terms(st)
+            if isinstance(t, PointTerms):
+                if jac is None:
+                    jac, curv = self.points.jacobians(u), self.points.curvatures(u)
+                t = pull_back(t, self.points.dofs, jac, curv)
+            out.append(t)
+        return out
+
+    def residual(self, u, step) -> np.ndarray:
+        r = np.zeros(self.n)
+        for t in self.terms(u, step):
+            np.add.at(r, t.res_dofs, t.res)
+        return r
+
+    def assemble(self, u, step):
+        """(R, K) at ``u``; K as CSR with a cached pattern."""
+        ts = self.terms(u, step)
+        r = np.zeros(self.n)
+        for t in ts:
+            np.add.at(r, t.res_dofs, t.res)
+        rows = np.concatenate([t.rows for t in ts])
+        cols = np.concatenate([t.cols for t in ts])
+        vals = np.concatenate([t.vals for t in ts])
+        return r, self._assembler(rows, cols, vals)

@@ -1,0 +1,73 @@
+"""Frictionless contact of points with a rigid circle whose centre is itself a point (it may
+ride on a rigid body), enforced by Lagrange multipliers.
+
+Gap g = |x - c| - R >= 0, normal n = (x - c)/|x - c|, multiplier lambda >= 0 (the normal
+force, N). Each multiplier row is the complementarity function
+C = lambda - max(0, lambda - k g) = 0 (k: ``complementarity_scale``, N/mm), linearised by
+semi-smooth Newton: active rows (lambda - k g > -k g_tol) enforce k g = 0, inactive rows
+lambda = 0. The small tolerance g_tol (``gap_tolerance``, mm) counts points that touch the
+circle to round-off (as cable nodes laid on it do at the start) as active.
+The active set therefore settles inside the Newton iteration and convergence is quadratic
+once it has. Both branches are always emitted (zero-valued where unused) so the Jacobian
+pattern never changes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._blocks import EYE
+from .contribution import PointTerms
+
+
+class CircleContact:
+    def __init__(self, pts, centre: int, radius: float, multipliers, complementarity_scale: float = 1.0,
+                 gap_tolerance: float = 1e-8):
+        self.pts = np.asarray(pts, dtype=np.int64).ravel()
+        self.centre = int(centre)
+        self.radius = float(radius)
+        self.mult = np.asarray(multipliers, dtype=np.int64).ravel()
+        self.k = float(complementarity_scale)
+        self.gap_tol = float(gap_tolerance)
+        if self.mult.shape != self.pts.shape:
+            raise ValueError("one multiplier per contact point")
+
+    def geometry(self, x):
+        d = x[self.pts] - x[self.centre]
+        r = np.linalg.norm(d, axis=1)
+        return d / r[:, None], r, r - self.radius
+
+    def active(self, st) -> np.ndarray:
+        _, _, g = self.geometry(st.x)
+        return st.u[self.mult] - self.k * (g - self.gap_tol) > 0.0
+
+    def gaps(self, st) -> np.ndarray:
+        return self.geometry(st.x)[2]
+
+    def forces(self, st) -> np.ndarray:
+        """Force of the circle on each point, lambda n (m, 2)."""
+        n, _, _ = self.geometry(st.x)
+        return st.u[self.mult][:, None] * n
+
+    def terms(self, st) -> PointTerms:
+        n, r, g = self.geometry(st.x)
+        lam = st.u[self.mult]
+        act = lam - self.k * (g - self.gap_tol) > 0.0
+        m = len(self.pts)
+        c = np.full(m, self.centre)
+        proj = (EYE - np.einsum("mi,mj->mij", n, n)) / r[:, None, None]
+        lm = lam[:, None, None] * proj
+        f = lam[:, None] * n
+        a = act.astype(float)
+        return PointTerms(
+            force_pts=np.concatenate([self.pts, c]), force=np.concatenate([-f, f]),
+            scalar_dofs=self.mult, scalar_res=np.where(act, self.k * g, lam),
+            pp_i=np.concatenate([self.pts, self.pts, c, c]),
+            pp_j=np.concatenate([self.pts, c, self.pts, c]),
+            pp=np.concatenate([-lm, lm, lm, -lm]),
+            ps_i=np.concatenate([self.pts, c]), ps_s=np.concatenate([self.mult, self.mult]),
+            ps=np.concatenate([-n, n]),
+            sp_s=np.concatenate([self.mult, self.mult]), sp_j=np.concatenate([self.pts, c]),
+            sp=np.concatenate([self.k * a[:, None] * n, -self.k * a[:, None] * n]),
+            ss_s=self.mult, ss_t=self.mult, ss=1.0 - a,
+        )

@@ -1,0 +1,98 @@
+"""The one contract every component answers: given the state, its share of the residual
+and of the Jacobian.
+
+Components that act on points (trusses, contact, loads, the ratio element) report forces
+and stiffness blocks in world coordinates on point ids (``PointTerms``); the assembly pulls
+them back to the DOFs. Components that act on DOFs directly (the continuum, scalar
+equations) report global triplets (``DofTerms``). Residual convention: R = internal minus
+external forces (R = dPi/du for a potential), Jacobian K = dR/du.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+_I = np.zeros(0, dtype=np.int64)
+_F = np.zeros(0)
+
+
+def _ints(a):
+    return np.asarray(a, dtype=np.int64).ravel()
+
+
+@dataclass
+class PointTerms:
+    """Residual and Jacobian blocks on points and scalar DOFs.
+
+    force: R at points ``force_pts`` (m, 2). scalar_res: R at global DOFs ``scalar_dofs``.
+    pp: dR(point i)/dx(point j) blocks (b, 2, 2); ps: dR(point i)/du(dof s) (b, 2);
+    sp: dR(dof s)/dx(point j) (b, 2); ss: dR(dof s)/du(dof t) (b,).
+    """
+
+    force_pts: np.ndarray = field(default_factory=lambda: _I)
+    force: np.ndarray = field(default_factory=lambda: _F.reshape(0, 2))
+    scalar_dofs: np.ndarray = field(default_factory=lambda: _I)
+    scalar_res: np.ndarray = field(default_factory=lambda: _F)
+    pp_i: np.ndarray = field(default_factory=lambda: _I)
+    pp_j: np.ndarray = field(default_factory=lambda: _I)
+    pp: np.ndarray = field(default_factory=lambda: _F.reshape(0, 2, 2))
+    ps_i: np.ndarray = field(default_factory=lambda: _I)
+    ps_s: np.ndarray = field(default_factory=lambda: _I)
+    ps: np.ndarray = field(default_factory=lambda: _F.reshape(0, 2))
+    sp_s: np.ndarray = field(default_factory=lambda: _I)
+    sp_j: np.ndarray = field(default_factory=lambda: _I)
+    sp: np.ndarray = field(default_factory=lambda: _F.reshape(0, 2))
+    ss_s: np.ndarray = field(default_factory=lambda: _I)
+    ss_t: np.ndarray = field(default_factory=lambda: _I)
+    ss: np.ndarray = field(default_factory=lambda: _F)
+
+
+@dataclass
+class DofTerms:
+    """Residual entries ``res`` at ``res_dofs`` and Jacobian triplets (rows, cols, vals)."""
+
+    res_dofs: np.ndarray = field(default_factory=lambda: _I)
+    res: np.ndarray = field(default_factory=lambda: _F)
+    rows: np.ndarray = field(default_factory=lambda: _I)
+    cols: np.ndarray = field(default_factory=lambda: _I)
+    vals: np.ndarray = field(default_factory=lambda: _F)
+
+
+def pull_back(t: PointTerms, dofs, jac, curv) -> DofTerms:
+    """Map point terms to DOF terms: R_q += J^T f, K_qq += J^T B J + f . d2x/dtheta2."""
+    res_dofs = [dofs[t.force_pts].ravel(), _ints(t.scalar_dofs)]
+    jf = jac[t.force_pts]
+    res = [(jf.transpose(0, 2, 1) @ t.force[:, :, None]).ravel(), np.asarray(t.scalar_res).ravel()]
+    rows, cols, vals = [], [], []
+    # point-point blocks
+    if len(t.pp_i):
+        blk = jac[t.pp_i].transpose(0, 2, 1) @ t.pp @ jac[t.pp_j]
+        rows.append(np.repeat(dofs[t.pp_i], 3, axis=1).ravel())
+        cols.append(np.tile(dofs[t.pp_j], (1, 3)).ravel())
+        vals.append(blk.ravel())
+    # rotation curvature of forces on rigid slave points
+    if len(t.force_pts):
+        th = dofs[t.force_pts, 2]
+        rows.append(th)
+        cols.append(th)
+        vals.append((t.force * curv[t.force_pts]).sum(axis=1))
+    if len(t.ps_i):
+        rows.append(dofs[t.ps_i].ravel())
+        cols.append(np.repeat(_ints(t.ps_s), 3))
+        vals.append((jac[t.ps_i].transpose(0, 2, 1) @ t.ps[:, :, None]).ravel())
+    if len(t.sp_s):
+        rows.append(np.repeat(_ints(t.sp_s), 3))
+        cols.append(dofs[t.sp_j].ravel())
+        vals.append((t.sp[:, None, :] @ jac[t.sp_j]).ravel())
+    if len(t.ss_s):
+        rows.append(_ints(t.ss_s))
+        cols.append(_ints(t.ss_t))
+        vals.append(np.asarray(t.ss, dtype=float).ravel())
+    cat = lambda parts, dt: np.concatenate(parts).astype(dt) if parts else np.zeros(0, dt)  # noqa: E731
+    rd, rv = cat(res_dofs, np.int64), cat(res, float)
+    r, c, v = cat(rows, np.int64), cat(cols, np.int64), cat(vals, float)
+    keep_r = rd >= 0
+    keep = (r >= 0) & (c >= 0)
+    return DofTerms(rd[keep_r], rv[keep_r], r[keep], c[keep], v[keep])

@@ -1,0 +1,63 @@
+"""Prescribed forces on points, and weak grounding springs.
+
+``PointLoad``: external forces F(step) at points (R -= F); on a rigid slave point the
+rotation's second-order term is added by the pull-back. ``GroundSpring``: R += k (x - x_a),
+a weak spring to a fixed anchor, used to make zero-tension cables solvable (its force is
+reported so that its smallness can be checked)."""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from ._blocks import EYE
+from .contribution import PointTerms
+
+
+class PointLoad:
+    def __init__(self, pts, force: Callable[[object], np.ndarray]):
+        self.pts = np.asarray(pts, dtype=np.int64).ravel()
+        self.force = force
+
+    def terms(self, st) -> PointTerms:
+        f = np.asarray(self.force(st.step), dtype=float).reshape(len(self.pts), 2)
+        return PointTerms(force_pts=self.pts, force=-f)
+
+
+class GroundSpring:
+    def __init__(self, pts, anchors, stiffness: float):
+        self.pts = np.asarray(pts, dtype=np.int64).ravel()
+        self.anchors = np.asarray(anchors, dtype=float).reshape(len(self.pts), 2)
+        self.k = float(stiffness)
+
+    def forces(self, x) -> np.ndarray:
+        return self.k * (x[self.pts] - self.anchors)
+
+    def terms(self, st) -> PointTerms:
+        m = len(self.pts)
+        return PointTerms(force_pts=self.pts, force=self.forces(st.x), pp_i=self.pts, pp_j=self.pts,
+                          pp=np.broadcast_to(self.k * EYE, (m, 2, 2)).copy())
+
+
+class AdaptiveStabilization:
+    """Springs of stiffness ``step.stabilization_N_per_mm`` from points to where they were
+    in the last converged state (``step.anchor``: positions of every point, or None = off).
+    The driver switches them on only to retry a step that failed where cables carry no
+    tension (as at 180 degrees); anchored at the last converged state, their force at the
+    new solution is the stiffness times the small motion of one increment (reported)."""
+
+    def __init__(self, pts):
+        self.pts = np.asarray(pts, dtype=np.int64).ravel()
+
+    def forces(self, st) -> np.ndarray:
+        anchor = getattr(st.step, "anchor", None)
+        if anchor is None:
+            return np.zeros((len(self.pts), 2))
+        return st.step.stabilization_N_per_mm * (st.x[self.pts] - anchor[self.pts])
+
+    def terms(self, st) -> PointTerms:
+        k = st.step.stabilization_N_per_mm if getattr(st.step, "anchor", None) is not None else 0.0
+        m = len(self.pts)
+        return PointTerms(force_pts=self.pts, force=self.forces(st), pp_i=self.pts, pp_j=self.pts,
+                          pp=np.broadcast_to(k * EYE, (m, 2, 2)).copy())

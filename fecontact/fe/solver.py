@@ -1,0 +1,247 @@
+"""Newton-Raphson on the coupled system, and the incremental driver around it.
+
+``newton`` solves R(u) = 0 on the free DOFs with sparse nonsymmetric LU solves and a
+backtracking line search on the weighted residual; its result object follows
+scipy.optimize (x, success, message, nit) and keeps the residual history. ``march`` walks
+a list of load targets: it extrapolates the last converged states, solves, halves the
+increment on failure down to a minimum, grows it again after easy steps, and on final
+failure stops with a message saying where and why, keeping every converged target.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+
+@dataclass
+class NewtonOptions:
+    """Convergence: max |w_i R_i| over free DOFs <= ``atol`` (N, the force residual) and,
+    if ``utol`` is set, the last correction max |du| <= ``utol`` (mm or rad). The
+    correction test is off by default: cable nodes carrying no tension are held only by
+    their weak stabilisation springs, so their corrections are round-off amplified and
+    say nothing about the forces. ``max_iter`` iterations. The line search is non-monotone:
+    a full Newton step is kept unless the residual grows by more than ``accept_growth``
+    (near-inextensible cables make the residual jump after a good step, then collapse);
+    otherwise the step is halved up to ``max_backtracks`` times."""
+
+    atol: float = 1e-8
+    utol: float | None = None
+    max_iter: int = 25
+    max_backtracks: int = 8
+    max_step: float = np.inf       # cap on max |du| per iteration (mm, rad)
+    stall_iterations: int = 8      # give up early if the residual is still above the start
+    accept_growth: float = 1e3     # a full step is kept unless it multiplies the residual by more
+
+
+@dataclass
+class NewtonResult:
+    x: np.ndarray
+    success: bool
+    message: str
+    nit: int
+    residuals: list = field(default_factory=list)   # weighted max-norm per iteration
+    increments: list = field(default_factory=list)  # max |du| per iteration
+
+
+def newton(system, u0, step, options: NewtonOptions | None = None,
+           hooks: Callable[[np.ndarray], np.ndarray] | None = None) -> NewtonResult:
+    """Solve ``system`` (see assembly.System) at load ``step`` from ``u0``; the fixed DOFs
+    keep their values from ``u0``. ``hooks(u)`` may project a trial state (unused here)."""
+    opt = options or NewtonOptions()
+    u = np.array(u0, dtype=float)
+    free, w = system.free, system.weights[system.free]
+    hist, incs = [], []
+    r, k = system.assemble(u, step)
+    norm = float(np.max(np.abs(w * r[free]))) if free.size else 0.0
+    hist.append(norm)
+    if not np.isfinite(norm):
+        return NewtonResult(u, False, "residual is not finite at the start", 0, hist, incs)
+    for it in range(1, opt.max_iter + 1):
+        kff = k[free][:, free].tocsc()
+        try:
+            du = spla.spsolve(kff, -r[free])
+        except RuntimeError as err:                       # exactly singular factor
+            return NewtonResult(u, False, f"singular Jacobian ({err})", it - 1, hist, incs)
+        if not np.all(np.isfinite(du)):
+            return NewtonResult(u, False, "singular Jacobian (non-finite Newton step)", it - 1, hist, incs)
+        big = np.max(np.abs(du)) if du.size else 0.0
+        scale = min(1.0, opt.max_step / big) if big > 0 else 1.0
+        merit0 = norm
+        for _ in range(opt.max_backtracks + 1):
+            trial = u.copy()
+            trial[free] += scale * du
+            r_t, k_t = system.assemble(trial, step)
+            n_t = float(np.max(np.abs(w * r_t[free])))
+            if np.isfinite(n_t) and (n_t < opt.accept_growth * merit0 or n_t <= opt.atol):
+                break
+            scale *= 0.5
+        else:
+            if not np.isfinite(n_t) or n_t > 10 * merit0:
+                return NewtonResult(u, False, f"line search failed (residual {merit0:.3g})", it, hist, incs)
+        u, r, k, norm = trial, r_t, k_t, n_t
+        hist.append(norm)
+        incs.append(scale * big)
+        if it >= opt.stall_iterations and norm > hist[0]:
+            return NewtonResult(u, False, f"diverging: residual {norm:.3g} N after {it} iterations, "
+                                f"above the initial {hist[0]:.3g} N", it, hist, incs)
+        if norm <= opt.atol and (opt.utol is None or scale * big <= opt.utol):
+            return NewtonResult(u, True, "converged", it, hist, incs)
+    return NewtonResult(u, False, f"no convergence in {opt.max_iter} iterations "
+                        f"(residual {norm:.3g} N)", opt.max_iter, hist, incs)
+
+
+@dataclass
+class MarchOptions:
+    """Increments between targets: the first try goes straight to the next target
+    (``initial`` fraction of the gap), failures halve it down to ``min_fraction`` of the
+    gap, ``grow`` multiplies it after a step converging in <= ``easy_iterations``."""
+
+    initial: float = 1.0
+    min_fraction: float = 1.0 / 1024
+    grow: float = 2.0
+    easy_iterations: int = 6
+    max_gap: float = np.inf        # largest load increment attempted (load units)
+    first_increment: float = np.inf  # largest first increment from the start state
+
+
+@dataclass
+class StepRecord:
+    target: float
+    x: np.ndarray
+    converged: bool
+    iterations: int               # Newton iterations spent reaching this target
+    increments: int               # sub-increments (successful solves) used
+    residuals: list
+    message: str = ""
+    step: Any = None              # the step object of the final solve (e.g. stabilised)
+
+
+@dataclass
+class MarchResult:
+    steps: list                   # converged targets, in order
+    success: bool
+    message: str
+    failed_at: float | None = None
+    failure: NewtonResult | None = None
+
+    @property
+    def iterations(self) -> int:
+        return sum(s.iterations for s in self.steps)
+
+
+def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Callable,
+          newton_options: NewtonOptions | None = None, options: MarchOptions | None = None,
+          on_step: Callable[[StepRecord], None] | None = None, start: float | None = None,
+          check: Callable[[np.ndarray, float], str | None] | None = None,
+          fallback: Callable[[float, np.ndarray], Any] | None = None) -> MarchResult:
+    """Walk the load parameter through ``targets``, starting from the state
+    ``u0`` at load ``start`` (default: the first target, solved first).
+
+    ``make_step(t)`` builds the step object components read; ``prescribe(u, t)`` returns u
+    with the Dirichlet values of load t; ``check(u, t)`` may return a reason why a
+    converged state is not acceptable (e.g. the head left the socket), which ends the march.
+    ``fallback(t, u_last)`` may give a modified step object (e.g. with stabilisation
+    anchored at the last converged state) to try once before the increment is cut back.
+    """
+    opt = options or MarchOptions()
+    targets = [float(t) for t in targets]
+    steps: list[StepRecord] = []
+    t_prev = targets[0] if start is None else float(start)
+    u_prev = np.array(u0, dtype=float)
+    history = []                           # (t, u) of the last converged states for prediction
+    for target in targets:
+        t_cur, u_cur = t_prev, u_prev
+        gap = target - t_cur
+        frac = opt.initial
+        nit, nsub, res_hist = 0, 0, []
+        while True:
+            if gap == 0.0:
+                t_try = target
+            else:
+                remaining = target - t_cur
+                limit = opt.first_increment if len(history) < 2 else opt.max_gap
+                t_try = t_cur + np.sign(gap) * min(abs(remaining), frac * abs(gap), limit)
+                if abs(target - t_try) <= 1e-12 * max(1.0, abs(target)):
+                    t_try = target
+            step = make_step(t_try)
+            if fallback is not None and not history:
+                # the start state is stress-free: stabilise the first increment, then polish
+                res, step, n = _solve_with_fallback(system, prescribe(u_cur.copy(), t_try), step,
+                                                    fallback(t_try, u_cur), newton_options, first=True)
+                nit += n
+                res_hist.extend(res.residuals)
+            else:
+                guess = prescribe(_predict(history, t_try, u_cur), t_try)
+                res = newton(system, guess, step, newton_options)
+                nit += res.nit
+                res_hist.extend(res.residuals)
+                if not res.success and len(history) >= 2:      # retry without extrapolation
+                    res = newton(system, prescribe(u_cur.copy(), t_try), step, newton_options)
+                    nit += res.nit
+                    res_hist.extend(res.residuals)
+                if not res.success and fallback is not None:
+                    res, step, n = _solve_with_fallback(system, prescribe(u_cur.copy(), t_try), step,
+                                                        fallback(t_try, u_cur), newton_options)
+                    nit += n
+                    res_hist.extend(res.residuals)
+            if not res.success:
+                frac *= 0.5
+                if gap == 0.0 or frac < opt.min_fraction:
+                    return MarchResult(steps, False, f"at {t_try:g}: {res.message} (increment cut "
+                                       f"back to {frac * 2 * abs(gap):.3g} without convergence)",
+                                       t_try, res)
+                continue
+            reason = check(res.x, t_try) if check else None
+            if reason:
+                return MarchResult(steps, False, f"at {t_try:g}: {reason}", t_try, res)
+            nsub += 1
+            t_cur, u_cur = t_try, res.x
+            history = (history + [(t_cur, u_cur)])[-3:]
+            if t_try == target:
+                break
+            if res.nit <= opt.easy_iterations:
+                frac = min(1.0, frac * opt.grow)
+        rec = StepRecord(target, u_cur, True, nit, nsub, res_hist, "converged", step)
+        steps.append(rec)
+        if on_step:
+            on_step(rec)
+        t_prev, u_prev = t_cur, u_cur
+    return MarchResult(steps, True, "all targets converged")
+
+
+def _solve_with_fallback(system, guess, step, stabilized, options, first=False):
+    """Solve with the stabilised step, then polish with the plain step from there; keep the
+    stabilised solution where the plain one fails (slack cables). Returns (result, the step
+    object of the kept solution, iterations)."""
+    res = newton(system, guess, stabilized, options)
+    nit = res.nit
+    if not res.success:
+        return res, stabilized, nit
+    plain = newton(system, res.x, step, options)
+    nit += plain.nit
+    if plain.success:
+        return plain, step, nit
+    return res, stabilized, nit
+
+
+def _predict(history, t, u_cur):
+    """Extrapolate the path u(t) through the last converged states: quadratically through
+    three (the cable nodes sliding over circles make the path curved), linearly through
+    two, else the last state itself."""
+    if len(history) < 2:
+        return u_cur.copy()
+    ts = [h[0] for h in history]
+    if len(set(ts)) < len(ts):
+        return u_cur.copy()
+    out = np.zeros_like(u_cur)
+    for i, (ti, ui) in enumerate(history):           # Lagrange basis through the states
+        li = 1.0
+        for j, tj in enumerate(ts):
+            if j != i:
+                li *= (t - tj) / (ti - tj)
+        out += li * ui
+    return out

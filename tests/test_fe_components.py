@@ -1,0 +1,93 @@
+"""Every point component's Jacobian against central finite differences of its residual, on
+a state where rigid slave points, free nodes, fixed points and scalar unknowns all move."""
+
+import numpy as np
+import pytest
+
+from fecontact.fe.actuators import PrescribedAngle, TensionConnector
+from fecontact.fe.assembly import DofMap, System
+from fecontact.fe.contact import CircleContact
+from fecontact.fe.fdcheck import jacobian_error
+from fecontact.fe.loads import GroundSpring, PointLoad
+from fecontact.fe.points import PointSet
+from fecontact.fe.ratio_element import RatioElement
+from fecontact.fe.truss import Truss
+
+RNG = np.random.default_rng(7)
+
+
+def layout(n_nodes=4, n_scalars=3):
+    """A rigid body (3 DOFs) with two slave points, free nodes and fixed points."""
+    dm = DofMap()
+    body = dm.add("body", 3)
+    nodes = dm.add("nodes", 2 * n_nodes)
+    scal = dm.add("scalars", n_scalars)
+    ps = PointSet()
+    ref = np.array([0.5, -0.3])
+    slaves = [ps.add_rigid(ref + RNG.normal(size=2) * 20, ref, body) for _ in range(2)]
+    centre = ps.add_rigid(ref, ref, body)
+    free = [ps.add_node(RNG.normal(size=2) * 15, nodes[2 * k], nodes[2 * k + 1]) for k in range(n_nodes)]
+    fixed = [ps.add_fixed(RNG.normal(size=2) * 30) for _ in range(2)]
+    return dm, ps, slaves, centre, free, fixed, scal
+
+
+def random_state(n, scale=0.5):
+    u = RNG.normal(size=n) * scale
+    return u
+
+
+@pytest.mark.parametrize("tension_only", [False, True])
+def test_truss_jacobian(tension_only):
+    dm, ps, sl, c, fr, fx, sc = layout()
+    comp = Truss([sl[0], fr[0], fr[1], fx[0]], [fr[0], fr[1], fr[2], sl[1]], [10.0, 9.0, 30.0, 40.0],
+                 1e3, tension_only=tension_only)
+    system = System(dm, ps, [comp])
+    u = random_state(system.n)
+    u[2] = 0.4                                        # a real rotation of the body
+    assert jacobian_error(system, u, None) < 1e-6
+
+
+def test_contact_jacobian_both_branches():
+    dm, ps, sl, c, fr, fx, sc = layout()
+    comp = CircleContact(fr[:3], c, 12.0, sc, complementarity_scale=50.0)
+    system = System(dm, ps, [comp])
+    u = random_state(system.n)
+    u[sc] = [5.0, 0.0, 1e3]                          # mix of active and inactive rows
+    act = comp.active(system.state(u, None))
+    assert act.any() and (~act).any()
+    assert jacobian_error(system, u, None) < 1e-6
+
+
+def test_connector_angle_load_spring_jacobians():
+    dm, ps, sl, c, fr, fx, sc = layout()
+    comps = [TensionConnector(sl[0], fr[1], sc[0]), PrescribedAngle(sc[0], dm["body"][2], lambda s: 0.3),
+             PointLoad([sl[1], fr[2]], lambda s: np.array([[3.0, -40.0], [1.0, 2.0]])),
+             GroundSpring([fr[0], sl[0]], [[1.0, 2.0], [3.0, 4.0]], 0.7)]
+    system = System(dm, ps, comps)
+    u = random_state(system.n)
+    u[sc[0]] = 25.0
+    assert jacobian_error(system, u, None) < 1e-6
+
+
+def test_ratio_element_jacobian_is_exact_and_nonsymmetric():
+    dm, ps, sl, c, fr, fx, sc = layout(n_nodes=6)
+    uel = RatioElement((fr[0], fr[1]), [(sl[0], fx[0]), (sl[1], fx[1]), (fr[2], fx[0]), (fr[3], fr[4])],
+                       captor_stiffness=1e4, captor_rest_length=1.0, ratios=np.array([0.8, 0.2, 0.5, 0.5]))
+    system = System(dm, ps, [uel])
+    u = random_state(system.n)
+    assert jacobian_error(system, u, None) < 1e-6
+    k = system.assemble(u, None)[1].toarray()
+    assert np.abs(k - k.T).max() > 1.0                # -dF^N/du^M is not symmetric
+    st = system.state(u, None)
+    forces = uel.pair_forces(st)
+    assert np.allclose(forces / uel.captor_force(st.x), [0.8, 0.2, 0.5, 0.5], rtol=1e-14)
+
+
+def test_ratio_as_function_of_the_step():
+    dm, ps, sl, c, fr, fx, sc = layout()
+    uel = RatioElement((fr[0], fr[1]), [(sl[0], fx[0])], 1e3, 2.0, ratios=lambda s: [0.1 * s])
+    system = System(dm, ps, [uel])
+    u = random_state(system.n)
+    assert jacobian_error(system, u, 3.0) < 1e-6
+    st = system.state(u, 3.0)
+    assert uel.pair_forces(st)[0] == pytest.approx(0.3 * uel.captor_force(st.x), rel=1e-14)
