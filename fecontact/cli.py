@@ -110,7 +110,29 @@ def build_parser() -> argparse.ArgumentParser:
     _add_parameter_options(cf)
     cf.add_argument("--out", required=True, metavar="FILE.toml", help="file to write")
     cf.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    va = sub.add_parser("validate", help="BS finite-element model against the algebraic model",
+                        description="Run the ball-socket finite-element model (BS) and the "
+                        "algebraic model over 0 to 180 degrees (unloaded, 2, 5, 10 kg, SS+SC+IS "
+                        "deficient) and refine the cable chains; write OUT/validate.csv, "
+                        "validate.md, validate.json and figures, and print the largest relative "
+                        "differences (3 to 180 degrees).")
+    va.add_argument("--out", default="validation-results", metavar="DIR", help="output folder")
+    va.add_argument("--step", type=float, default=1.0, metavar="DEG", help="angle step (default 1)")
+    va.add_argument("--force", action="store_true", help="overwrite results already in DIR")
     return parser
+
+
+def _cmd_validate(args) -> int:
+    from .io import ensure_dir, prepare_output
+    from .studies.validate_bs import run_validation
+    from .sweep import sweep_angles
+
+    angles = sweep_angles(0.0, 180.0, args.step)
+    out = ensure_dir(prepare_output(args.out, ("validate.csv", "validate.md", "validate.json"), args.force))
+    summary = run_validation(out, angles)
+    ok = all(v["success"] for k, v in summary.items() if k != "refinement")
+    print(f"written to {out}")
+    return EXIT_OK if ok else EXIT_SOLVER
 
 
 def _cmd_sweep(args) -> int:
@@ -154,7 +176,8 @@ def main(argv=None) -> int:
         if args.command is None:
             parser.print_help()
             return EXIT_INPUT
-        return {"sweep": _cmd_sweep, "config": _cmd_config}[args.command](args)
+        commands = {"sweep": _cmd_sweep, "config": _cmd_config, "validate": _cmd_validate}
+        return commands[args.command](args)
     except InputError as err:
         print(f"fecontact: error: {err}", file=sys.stderr)
         return EXIT_INPUT

@@ -11,6 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from .parameters import MUSCLES  # noqa: E402
+import numpy as np  # noqa: E402
+
 from .results import RIM_ANGLE_DEG  # noqa: E402
 
 
@@ -53,4 +55,47 @@ def plot_contact_angle(table: dict, path, title: str = "") -> None:
     ax.legend(loc="lower left", fontsize=8)
     if title:
         ax.set_title(title)
+    _save(fig, path)
+
+
+def plot_validation(results: dict, path) -> None:
+    """BS vs algebraic: forces and contact angle (unloaded), and relative differences."""
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2), constrained_layout=True)
+    c = results["unloaded"]
+    a = c["bs"]["alpha_deg"]
+    for m in MUSCLES + ("GH",):
+        col = f"F_{m}_N"
+        line, = axes[0].plot(a, c["algebraic"][col], lw=1, label=f"{m} algebraic")
+        axes[0].plot(a[::6], c["bs"][col][::6], "o", ms=3, color=line.get_color())
+    axes[0].set(xlabel="abduction alpha (deg)", ylabel="force (N); dots: BS", title="unloaded")
+    axes[0].legend(fontsize=7, ncol=2)
+    axes[1].plot(a, c["algebraic"]["contact_angle_deg"], "k-", label="algebraic")
+    axes[1].plot(a[::4], c["bs"]["contact_angle_deg"][::4], "ro", ms=3, label="BS")
+    axes[1].axhspan(RIM_ANGLE_DEG, 90, color="0.85")
+    axes[1].axhspan(-90, -RIM_ANGLE_DEG, color="0.85")
+    axes[1].set(xlabel="abduction alpha (deg)", ylabel="contact angle (deg)", ylim=(-60, 45))
+    axes[1].legend(fontsize=8)
+    for name, r in results.items():
+        aa = r["bs"]["alpha_deg"]
+        keep = aa >= 3
+        worst = np.max([d for d in r["differences"].values()], axis=0)
+        axes[2].semilogy(aa[keep], 100 * np.maximum(worst[keep], 1e-12), label=name)
+    axes[2].axhline(0.1, color="k", ls=":", label="0.1 % (paper)")
+    axes[2].set(xlabel="abduction alpha (deg)", ylabel="largest relative difference (%)")
+    axes[2].legend(fontsize=7)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    _save(fig, path)
+
+
+def plot_refinement(ref: dict, path) -> None:
+    """Log-log: largest relative difference against the cable element length."""
+    fig, ax = plt.subplots(figsize=(5, 4), constrained_layout=True)
+    h = np.array([r[0] for r in ref["rows"]])
+    for k, label in ((1, "F_MD"), (2, "F_GH")):
+        ax.loglog(h, 100 * np.array([r[k] for r in ref["rows"]]), "o-",
+                  label=f"{label} (order {ref['order'][label + '_N']:.2f})")
+    ax.set(xlabel="cable element length (mm)", ylabel="max relative difference, 3-180 deg (%)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend()
     _save(fig, path)

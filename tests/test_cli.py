@@ -81,7 +81,6 @@ BAD = [
     (["--step", "-1"], "--step"),
     (["--from", "90", "--to", "10"], "--from: 90 deg is above --to"),
     (["--model", "fem"], "invalid choice"),
-    (["--model", "bs"], "not available"),
     (["--model", "ac"], "not available"),
     (["--from", "abc"], "invalid float value"),
     (["--bogus"], "unrecognized arguments"),

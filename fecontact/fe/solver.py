@@ -144,8 +144,8 @@ def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Cal
     ``make_step(t)`` builds the step object components read; ``prescribe(u, t)`` returns u
     with the Dirichlet values of load t; ``check(u, t)`` may return a reason why a
     converged state is not acceptable (e.g. the head left the socket), which ends the march.
-    ``fallback(t, u_last)`` may give a modified step object (e.g. with stabilisation
-    anchored at the last converged state) to try once before the increment is cut back.
+    ``fallback(t, u_guess)`` may give a modified step object (e.g. with stabilisation
+    anchored at the predicted state) to try once before the increment is cut back.
     """
     opt = options or MarchOptions()
     targets = [float(t) for t in targets]
@@ -171,7 +171,7 @@ def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Cal
             if fallback is not None and not history:
                 # the start state is stress-free: stabilise the first increment, then polish
                 res, step, n = _solve_with_fallback(system, prescribe(u_cur.copy(), t_try), step,
-                                                    fallback(t_try, u_cur), newton_options, first=True)
+                                                    lambda u: fallback(t_try, u), newton_options)
                 nit += n
                 res_hist.extend(res.residuals)
             else:
@@ -184,8 +184,8 @@ def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Cal
                     nit += res.nit
                     res_hist.extend(res.residuals)
                 if not res.success and fallback is not None:
-                    res, step, n = _solve_with_fallback(system, prescribe(u_cur.copy(), t_try), step,
-                                                        fallback(t_try, u_cur), newton_options)
+                    res, step, n = _solve_with_fallback(system, guess, step,
+                                                        lambda u: fallback(t_try, u), newton_options)
                     nit += n
                     res_hist.extend(res.residuals)
             if not res.success:
@@ -213,18 +213,30 @@ def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Cal
     return MarchResult(steps, True, "all targets converged")
 
 
-def _solve_with_fallback(system, guess, step, stabilized, options, first=False):
-    """Solve with the stabilised step, then polish with the plain step from there; keep the
-    stabilised solution where the plain one fails (slack cables). Returns (result, the step
-    object of the kept solution, iterations)."""
+def _solve_with_fallback(system, guess, step, fallback, options, anchor_updates: int = 8):
+    """Solve with the stabilised step ``fallback(u_anchor)`` anchored at ``guess``, re-anchor
+    at each solution so that the springs' pull fades (a proximal-point iteration), then
+    polish with the plain step; where the plain step fails (slack cables) keep the last
+    stabilised solution. Returns (result, the step object of the kept solution, iterations)."""
+    stabilized = fallback(guess)
     res = newton(system, guess, stabilized, options)
     nit = res.nit
     if not res.success:
         return res, stabilized, nit
-    plain = newton(system, res.x, step, options)
-    nit += plain.nit
-    if plain.success:
-        return plain, step, nit
+    for _ in range(anchor_updates):
+        plain = newton(system, res.x, step, options)
+        nit += plain.nit
+        if plain.success:
+            return plain, step, nit
+        stabilized = fallback(res.x)
+        again = newton(system, res.x, stabilized, options)
+        nit += again.nit
+        if not again.success:
+            break
+        moved = float(np.max(np.abs(again.x - res.x)))
+        res = again
+        if moved < 1e-12:
+            break
     return res, stabilized, nit
 
 

@@ -95,17 +95,21 @@ class ShoulderFE:
 
         # ---- supraspinatus: insertion -> chain over R_SS -> node 7, pulled towards node 8
         ss = m["SS"]
-        ss_nodes = self._chain_nodes("SS", ss.insertion_mm, ss.origin_mm, ss.wrap_radius_mm,
-                                     -ss.wrap_sense, fe.ss_overhang_mm, fe.cable_element_mm)
-        free_ss = dm.add("ss_chain", 2 * (len(ss_nodes) - 1))
         ss_ins = ps.add_rigid(ss.insertion_mm, ref, hum)
-        ss_pts = [ss_ins] + [ps.add_node(p, free_ss[2 * k], free_ss[2 * k + 1])
-                             for k, p in enumerate(ss_nodes[1:])]
-        node7 = ss_pts[-1]
         node8 = ps.add_fixed(ss.origin_mm)
-        self.ss_chain = self._chain(dm, ss_pts, ss_nodes, ss.wrap_radius_mm, "ss_contact", k_cable,
-                                    skip_first=True)
-        comps += [self.ss_chain.trusses, self.ss_chain.contact]
+        if ss.ratio > 0.0:
+            ss_nodes = self._chain_nodes("SS", ss.insertion_mm, ss.origin_mm, ss.wrap_radius_mm,
+                                         -ss.wrap_sense, fe.ss_overhang_mm, fe.cable_element_mm)
+            free_ss = dm.add("ss_chain", 2 * (len(ss_nodes) - 1))
+            ss_pts = [ss_ins] + [ps.add_node(p, free_ss[2 * k], free_ss[2 * k + 1])
+                                 for k, p in enumerate(ss_nodes[1:])]
+            node7 = ss_pts[-1]
+            self.ss_chain = self._chain(dm, ss_pts, ss_nodes, ss.wrap_radius_mm, "ss_contact", k_cable,
+                                        skip_first=True)
+            comps += [self.ss_chain.trusses, self.ss_chain.contact]
+        else:
+            # a deficient SS carries no force: no chain (it would be a slack, singular cable)
+            ss_nodes, ss_pts, node7, self.ss_chain = np.zeros((1, 2)), [ss_ins], ss_ins, None
 
         # ---- the ratio element: captor 1-2 and the other five pairs
         pairs = []
@@ -200,11 +204,12 @@ class ShoulderFE:
         gh, st = self.params.split_abduction(alpha_deg)
         return FEStep(float(alpha_deg), float(np.radians(gh)), float(np.radians(st)))
 
-    def stabilized_step(self, alpha_deg: float, u_last) -> FEStep:
-        """The step with springs anchoring the cable nodes at their last converged
-        positions (``adaptive_stabilization_N_per_mm``): the retry for slack cables."""
+    def stabilized_step(self, alpha_deg: float, u_anchor) -> FEStep:
+        """The step with springs anchoring the cable nodes at their positions in
+        ``u_anchor`` (the predicted state; ``adaptive_stabilization_N_per_mm``): the retry
+        for slack cables."""
         s = self.step(alpha_deg)
-        return FEStep(s.alpha_deg, s.alpha_gh, s.alpha_st, self.pointset.positions(u_last),
+        return FEStep(s.alpha_deg, s.alpha_gh, s.alpha_st, self.pointset.positions(u_anchor),
                       self.fe.adaptive_stabilization_N_per_mm)
 
     def outputs(self, u, alpha_deg: float, step: FEStep | None = None) -> dict:
@@ -224,7 +229,7 @@ class ShoulderFE:
                "md_connector_length_mm": self.connector.length(st.x),
                "md_tension_N": u[self.tension_dof],
                "md_wrapped_nodes": int(self.md_chain.contact.active(st).sum()),
-               "ss_wrapped_nodes": int(self.ss_chain.contact.active(st).sum()),
+               "ss_wrapped_nodes": int(self.ss_chain.contact.active(st).sum()) if self.ss_chain else 0,
                "stabilization_max_N": (float(np.abs(self.stabilization.forces(st.x)).max())
                                        if self.stabilization else 0.0)}
         out["adaptive_stabilization_max_N"] = float(np.abs(self.adaptive.forces(st)).max())

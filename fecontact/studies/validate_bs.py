@@ -1,0 +1,127 @@
+"""The paper's numerical validation: the finite-element ball-socket model (BS) against the
+algebraic model (S1) over the abduction range, for several loads and a massive rotator-cuff
+tear, and the convergence of the difference as the cable chains are refined."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+
+from ..fe_parameters import FEParameters
+from ..models.algebraic import solve_algebraic
+from ..models.shoulder_fe import ShoulderFE
+from ..parameters import MUSCLES, ShoulderParameters
+
+COMPARED = [f"F_{m}_N" for m in MUSCLES] + ["F_GH_N"]
+
+
+def relative_difference(fe_values, reference) -> np.ndarray:
+    """|FE - ref| / max(|ref|, 1e-3 max|ref|): relative, with a floor where the force
+    vanishes (0 and 180 degrees), so that round-off there is not read as an error."""
+    ref = np.asarray(reference, dtype=float)
+    floor = 1e-3 * np.max(np.abs(ref)) if ref.size else 1.0
+    return np.abs(np.asarray(fe_values) - ref) / np.maximum(np.abs(ref), max(floor, 1e-12))
+
+
+def compare(params: ShoulderParameters, fe: FEParameters, angles, from_deg: float = 3.0) -> dict:
+    """BS and algebraic tables at ``angles`` and the largest differences from ``from_deg``."""
+    t0 = time.perf_counter()
+    sweep = ShoulderFE(params, fe, head="pinned").sweep(np.asarray(angles, dtype=float))
+    wall = time.perf_counter() - t0
+    bs = sweep.table(params.body_weight_N)
+    alg = solve_algebraic(params, bs["alpha_deg"]).table()
+    window = bs["alpha_deg"] >= from_deg
+    diffs = {c: relative_difference(bs[c], alg[c]) for c in COMPARED}
+    beta = np.abs(bs["contact_angle_deg"] - alg["contact_angle_deg"])
+    return {
+        "bs": bs, "algebraic": alg, "differences": diffs, "success": sweep.success,
+        "message": sweep.message, "iterations": sweep.iterations, "wall_s": wall,
+        "max_rel": {c: float(d[window].max()) for c, d in diffs.items()},
+        "max_contact_angle_diff_deg": float(beta[window].max()),
+    }
+
+
+def refinement(params: ShoulderParameters, elements=(2.0, 1.0, 0.5, 0.25), angles=None) -> dict:
+    """Max relative F_MD and F_GH differences against the cable element length, and the
+    observed order (slope of the log-log fit)."""
+    angles = np.arange(0.0, 181.0, 2.0) if angles is None else np.asarray(angles, dtype=float)
+    rows = []
+    for h in elements:
+        c = compare(params, FEParameters(cable_element_mm=h), angles)
+        rows.append((h, c["max_rel"]["F_MD_N"], c["max_rel"]["F_GH_N"], c["iterations"], c["wall_s"]))
+    h, md, gh = (np.array([r[k] for r in rows]) for k in range(3))
+    order = {"F_MD_N": float(np.polyfit(np.log(h), np.log(md), 1)[0]),
+             "F_GH_N": float(np.polyfit(np.log(h), np.log(gh), 1)[0])}
+    return {"rows": rows, "order": order}
+
+
+CASES = {
+    "unloaded": dict(),
+    "hand 2 kg": dict(hand_mass_kg=2.0),
+    "hand 5 kg": dict(hand_mass_kg=5.0),
+    "hand 10 kg": dict(hand_mass_kg=10.0),
+    "SS+SC+IS deficient": "deficient",
+}
+
+
+def case_parameters(name: str, base: ShoulderParameters | None = None) -> ShoulderParameters:
+    base = base or ShoulderParameters()
+    spec = CASES[name]
+    if spec == "deficient":
+        return base.with_deficient(["SS", "SC", "IS"])
+    return dataclasses.replace(base, **spec)
+
+
+def run_validation(out, angles=None, elements=(2.0, 1.0, 0.5, 0.25), echo=print) -> dict:
+    """Every case and the refinement study; writes validate.csv, validate.md,
+    validate.json and the figures into ``out`` (a prepared folder)."""
+    from ..io import write_json, write_table
+    from ..plotting import plot_refinement, plot_validation
+
+    angles = np.arange(0.0, 181.0, 1.0) if angles is None else np.asarray(angles, dtype=float)
+    results, lines = {}, []
+    table = {k: [] for k in ["case", "alpha_deg"] + [f"{c}_{s}" for c in COMPARED for s in ("bs", "alg", "rel")]
+             + ["contact_angle_deg_bs", "contact_angle_deg_alg"]}
+    for name in CASES:
+        c = compare(case_parameters(name), FEParameters(), angles)
+        results[name] = c
+        n = len(c["bs"]["alpha_deg"])
+        table["case"] += [list(CASES).index(name)] * n
+        table["alpha_deg"] += list(c["bs"]["alpha_deg"])
+        for col in COMPARED:
+            table[f"{col}_bs"] += list(c["bs"][col])
+            table[f"{col}_alg"] += list(c["algebraic"][col])
+            table[f"{col}_rel"] += list(c["differences"][col])
+        table["contact_angle_deg_bs"] += list(c["bs"]["contact_angle_deg"])
+        table["contact_angle_deg_alg"] += list(c["algebraic"]["contact_angle_deg"])
+        worst = max(c["max_rel"].values())
+        lines.append(f"| {name} | {100 * c['max_rel']['F_MD_N']:.4f} | {100 * c['max_rel']['F_GH_N']:.4f} | "
+                     f"{100 * worst:.4f} | {c['max_contact_angle_diff_deg']:.2e} | {c['iterations']} | "
+                     f"{c['wall_s']:.1f} | {'yes' if c['success'] else 'no: ' + c['message']} |")
+        echo(f"{name:20s} max rel. difference 3-180 deg: F_MD {100 * c['max_rel']['F_MD_N']:.4f} %, "
+             f"F_GH {100 * c['max_rel']['F_GH_N']:.4f} %, any muscle {100 * worst:.4f} %, "
+             f"contact angle {c['max_contact_angle_diff_deg']:.1e} deg ({c['iterations']} iterations)")
+    ref = refinement(ShoulderParameters(), elements)
+    for h, md, gh, it, wall in ref["rows"]:
+        echo(f"cable element {h:5.3f} mm: max rel. difference F_MD {100 * md:.5f} %, F_GH {100 * gh:.5f} %")
+    echo(f"observed order: F_MD {ref['order']['F_MD_N']:.2f}, F_GH {ref['order']['F_GH_N']:.2f}")
+    md = ["# BS (finite element) against the algebraic model, 3 to 180 degrees", "",
+          "Relative differences in percent (floor: 0.1 % of the peak where a force vanishes).", "",
+          "| case | F_MD (%) | F_GH (%) | worst muscle or F_GH (%) | contact angle (deg) | Newton iterations | wall (s) | converged |",
+          "| --- | --- | --- | --- | --- | --- | --- | --- |"] + lines
+    md += ["", "Refinement of the cable chains (unloaded, 2 degree steps):", "",
+           "| element (mm) | F_MD (%) | F_GH (%) | iterations | wall (s) |", "| --- | --- | --- | --- | --- |"]
+    md += [f"| {h:g} | {100 * a:.5f} | {100 * b:.5f} | {it} | {w:.1f} |" for h, a, b, it, w in ref["rows"]]
+    md += ["", f"Observed order of convergence: F_MD {ref['order']['F_MD_N']:.2f}, F_GH {ref['order']['F_GH_N']:.2f}."]
+    write_table(out / "validate.csv", table, list(table))
+    (out / "validate.md").write_text("\n".join(md) + "\n")
+    summary = {name: {"max_rel": c["max_rel"], "max_contact_angle_diff_deg": c["max_contact_angle_diff_deg"],
+                      "iterations": c["iterations"], "wall_s": c["wall_s"], "success": c["success"]}
+               for name, c in results.items()}
+    summary["refinement"] = ref
+    write_json(out / "validate.json", summary)
+    plot_validation(results, out / "validate_forces.png")
+    plot_refinement(ref, out / "validate_refinement.png")
+    return summary
