@@ -119,7 +119,34 @@ def build_parser() -> argparse.ArgumentParser:
     va.add_argument("--out", default="validation-results", metavar="DIR", help="output folder")
     va.add_argument("--step", type=float, default=1.0, metavar="DEG", help="angle step (default 1)")
     va.add_argument("--force", action="store_true", help="overwrite results already in DIR")
+    ve = sub.add_parser("verify", help="verify the finite-element kernel against analytical solutions",
+                        description="Run the kernel's verification cases (homogeneous deformations, "
+                        "patch test and Jacobians, Cook's membrane at nu = 0.4999, Hertz contact, "
+                        "the head pressed into the cartilage layer on three meshes, a cable over a "
+                        "pulley, Newton convergence); print a table and write OUT/verify.json. "
+                        "Exit 0 only if every check passes.")
+    ve.add_argument("--out", default=None, metavar="DIR", help="folder for verify.json (default: none)")
+    ve.add_argument("--force", action="store_true", help="overwrite verify.json in DIR")
     return parser
+
+
+def _cmd_verify(args) -> int:
+    from .io import ensure_dir, prepare_output, write_json
+    from .verification import run_all
+
+    out = prepare_output(args.out, ("verify.json",), args.force) if args.out else None
+
+    def echo(r):
+        mark = "ok  " if r["passed"] else "FAIL"
+        print(f"{mark} {r['case']:28s} {r['quantity'][:70]:70s} {r['value']:12.6g} "
+              f"ref {r['reference']:12.6g} err {r['rel_error']:9.2e} tol {r['tolerance']:8.2g}")
+
+    records = run_all(echo)
+    failed = [r for r in records if not r["passed"]]
+    print(f"{len(records) - len(failed)} passed, {len(failed)} failed")
+    if out is not None:
+        write_json(ensure_dir(out) / "verify.json", records)
+    return EXIT_OK if not failed else EXIT_SOLVER
 
 
 def _cmd_validate(args) -> int:
@@ -176,7 +203,8 @@ def main(argv=None) -> int:
         if args.command is None:
             parser.print_help()
             return EXIT_INPUT
-        commands = {"sweep": _cmd_sweep, "config": _cmd_config, "validate": _cmd_validate}
+        commands = {"sweep": _cmd_sweep, "config": _cmd_config, "validate": _cmd_validate,
+                    "verify": _cmd_verify}
         return commands[args.command](args)
     except InputError as err:
         print(f"fecontact: error: {err}", file=sys.stderr)
