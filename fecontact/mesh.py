@@ -139,7 +139,7 @@ def load_mesh(path, boundaries=BOUNDARIES) -> MeshQuad:
         m = meshio.read(path)
     except FileNotFoundError:
         raise InputError("mesh", f"{path}: no such file") from None
-    except Exception as err:                       # meshio raises many kinds on broken files
+    except (Exception, SystemExit) as err:         # meshio raises (or exits) on broken files
         raise InputError("mesh", f"{path}: cannot be read as a mesh ({type(err).__name__}: {err})") from None
     if "quad" not in m.cells_dict:
         kinds = ", ".join(m.cells_dict) or "none"
