@@ -92,9 +92,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "TO (degrees, within [0, 180]) and write OUT/sweep.csv (SPEC section 6 "
                         "columns), OUT/sweep.json (model, parameters, version, timings) and "
                         "figures OUT/forces.png and OUT/contact_angle.png.")
-    sw.add_argument("--model", default="algebraic", choices=["algebraic", "bs", "ac"],
+    sw.add_argument("--model", default="ac", choices=["algebraic", "bs", "ac"],
                     help="algebraic: closed-form ball-socket (S1); bs: finite-element "
-                    "ball-socket (S2); ac: finite-element articular contact (S3, not yet available)")
+                    "ball-socket (S2); ac: finite-element articular contact with the deformable "
+                    "cartilage (S3): humeral translation, contact pressure")
     sw.add_argument("--from", dest="start", type=float, default=0.0, metavar="DEG",
                     help="first abduction angle (default 0)")
     sw.add_argument("--to", dest="stop", type=float, default=180.0, metavar="DEG",
@@ -178,6 +179,11 @@ def _cmd_sweep(args) -> int:
     print(summary(args.model, table), end="")
     print(f"written to {out} in {time.perf_counter() - t0:.2f} s")
     if not meta.get("success", True):
+        if meta.get("only_known_limits"):
+            print(f"note: no solution at {', '.join(f'{a:g}' for a in meta['unsolved_deg'])} deg, the "
+                  "model's known limits (no equilibrium in the socket at the lowest angles; slack "
+                  f"muscles at 180 deg); see sweep.json: {meta['message']}", file=sys.stderr)
+            return EXIT_OK
         print(f"fecontact: solver failure: {meta['message']} (the converged angles are kept "
               f"in {out})", file=sys.stderr)
         return EXIT_SOLVER

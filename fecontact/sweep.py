@@ -47,18 +47,20 @@ def run_sweep(model: str, params: ShoulderParameters, angles, fe: FEParameters |
     ``meta["success"] = False`` and the reason in ``meta["message"]``."""
     if model not in MODELS:
         raise InputError("--model", f"{model!r} is not one of {', '.join(MODELS)}")
-    if model == "ac":
-        raise InputError("--model", f"the articular-contact model is not available in "
-                         f"fecontact {__version__} yet; allowed now: algebraic, bs")
     t0 = time.perf_counter()
     extra = {}
     if model == "algebraic":
         table = solve_algebraic(params, angles).table()
     else:
         fe = fe or FEParameters()
-        sweep = _fe_sweep(model, params, fe, angles, progress)
-        table = sweep.table(params.body_weight_N)
+        sweep, built = _fe_sweep(model, params, fe, angles, progress)
+        table = sweep.table(params.body_weight_N, angles)
+        below = getattr(built, "no_equilibrium_below", None)
         extra = {"success": sweep.success, "message": sweep.message, "failed_at_deg": sweep.failed_at,
+                 "no_equilibrium_below_deg": below,
+                 "unsolved_deg": [float(a) for a, c in zip(table["alpha_deg"], table["converged"]) if not c]
+                 if table else [float(a) for a in angles],
+                 "only_known_limits": _only_known_limits(table, below, params),
                  "total_newton_iterations": sweep.iterations,
                  "fe_parameters": dataclasses.asdict(fe),
                  "max_stabilization_force_N": float(max(table.get("stabilization_max_N", [0.0]).max(),
@@ -85,6 +87,22 @@ def run_sweep(model: str, params: ShoulderParameters, angles, fe: FEParameters |
     return table, meta
 
 
+SLACK_SIN = 0.01    # |sin alpha| below this: the load moment vanishes and every muscle is slack
+
+
+def _only_known_limits(table, below, params) -> bool:
+    """True when every unsolved angle is one of the model's known limits: below the angle
+    under which the head has no equilibrium in the socket (SPEC section 3), or so close to
+    180 degrees that the loads have no moment and all muscles (cables) are slack, where the
+    cable model is singular."""
+    if not table:
+        return False
+    a, ok = table["alpha_deg"], table["converged"] > 0
+    low = a < below if below is not None else np.zeros(len(a), bool)
+    slack = (np.abs(np.sin(np.radians(a))) < SLACK_SIN) & (a > 90.0)
+    return bool(np.all(ok | low | slack))
+
+
 def _fe_sweep(model, params, fe, angles, progress):
     from .models.shoulder_fe import ShoulderFE
 
@@ -101,7 +119,7 @@ def _fe_sweep(model, params, fe, angles, progress):
             bar.update(1)
 
     try:
-        return built.sweep(np.asarray(angles, dtype=float), on_step=tick)
+        return built.sweep(np.asarray(angles, dtype=float), on_step=tick), built
     finally:
         if bar is not None:
             bar.close()
@@ -110,6 +128,10 @@ def _fe_sweep(model, params, fe, angles, progress):
 def summary(model: str, table: dict) -> str:
     """A few lines on what a sweep found: peak forces, contact-angle range, edge loading."""
     if not table:
+        return f"model {model}: no angle converged\n"
+    ok = table["converged"] > 0 if "converged" in table else np.ones(len(table["alpha_deg"]), bool)
+    table = {k: np.asarray(v)[ok] for k, v in table.items()}
+    if not ok.any():
         return f"model {model}: no angle converged\n"
     a = table["alpha_deg"]
     i = int(np.nanargmax(table["F_GH_BW"]))
@@ -128,7 +150,11 @@ def summary(model: str, table: dict) -> str:
                      f"({table['iterations'].mean():.1f} per angle)")
     if "translation_mm" in table and model == "ac":
         t = table["translation_mm"]
-        lines.append(f"head translation {np.nanmin(t):.2f} to {np.nanmax(t):.2f} mm (+ superior)")
+        lines.append(f"head translation {np.nanmin(t):.2f} mm (at {a[np.nanargmin(t)]:g} deg) to "
+                     f"{np.nanmax(t):.2f} mm (at {a[np.nanargmax(t)]:g} deg), + superior; peak pressure "
+                     f"{np.nanmax(table['max_pressure_MPa']):.2f} MPa")
+    if (~ok).any():
+        lines.append(f"{int((~ok).sum())} requested angles without a converged equilibrium (converged = 0)")
     return "\n".join(lines) + "\n"
 
 

@@ -46,7 +46,7 @@ def test_sweep_writes_table_json_figures(tmp_path, capsys):
 
 def test_options_reach_the_model(tmp_path, capsys):
     out = tmp_path / "r"
-    code, _, _ = run(["sweep", "--from", "30", "--to", "60", "--step", "15", "--hand-mass", "2",
+    code, _, _ = run(["sweep", "--model", "algebraic", "--from", "30", "--to", "60", "--step", "15", "--hand-mass", "2",
                       "--ratio", "AD=0.3", "--deficient", "IS", "--no-figures", "--out", str(out)], capsys)
     assert code == 0
     t = read_table(out / "sweep.csv")
@@ -60,7 +60,7 @@ def test_config_file_and_config_command(tmp_path, capsys):
     cfg = tmp_path / "p.toml"
     assert run(["config", "--ratio", "SS=0.9", "--out", str(cfg)], capsys)[0] == 0
     out = tmp_path / "r"
-    assert run(["sweep", "--config", str(cfg), "--from", "45", "--to", "45", "--out", str(out),
+    assert run(["sweep", "--model", "algebraic", "--config", str(cfg), "--from", "45", "--to", "45", "--out", str(out),
                 "--no-figures"], capsys)[0] == 0
     forces, _ = ref.solve(45.0, dict(ref.RATIO, SS=0.9))
     assert read_table(out / "sweep.csv")["F_SS_N"][0] == pytest.approx(forces["SS"], rel=1e-8)
@@ -81,7 +81,6 @@ BAD = [
     (["--step", "-1"], "--step"),
     (["--from", "90", "--to", "10"], "--from: 90 deg is above --to"),
     (["--model", "fem"], "invalid choice"),
-    (["--model", "ac"], "not available"),
     (["--from", "abc"], "invalid float value"),
     (["--bogus"], "unrecognized arguments"),
 ]
@@ -90,7 +89,7 @@ BAD = [
 @pytest.mark.parametrize("extra, message", BAD)
 def test_bad_input_one_line_exit_2_nothing_written(tmp_path, capsys, extra, message):
     out = tmp_path / "r"
-    code, stdout, err = run(["sweep", "--out", str(out)] + extra, capsys)
+    code, stdout, err = run(["sweep", "--model", "algebraic", "--out", str(out)] + extra, capsys)
     assert code == 2
     assert message in err
     assert err.count("\n") == 1 and "Traceback" not in err
@@ -106,16 +105,16 @@ def test_bad_config_file(tmp_path, capsys, text, message):
     cfg = tmp_path / "c.toml"
     cfg.write_text(text)
     out = tmp_path / "r"
-    code, _, err = run(["sweep", "--config", str(cfg), "--out", str(out)], capsys)
+    code, _, err = run(["sweep", "--model", "algebraic", "--config", str(cfg), "--out", str(out)], capsys)
     assert code == 2 and message in err and err.count("\n") == 1
     assert not out.exists()
-    code, _, err = run(["sweep", "--config", str(tmp_path / "missing.toml"), "--out", str(out)], capsys)
+    code, _, err = run(["sweep", "--model", "algebraic", "--config", str(tmp_path / "missing.toml"), "--out", str(out)], capsys)
     assert code == 2 and "no such file" in err
 
 
 def test_existing_results_are_not_overwritten(tmp_path, capsys):
     out = tmp_path / "r"
-    args = ["sweep", "--from", "10", "--to", "20", "--out", str(out), "--no-figures"]
+    args = ["sweep", "--model", "algebraic", "--from", "10", "--to", "20", "--out", str(out), "--no-figures"]
     assert run(args, capsys)[0] == 0
     before = (out / "sweep.csv").read_text()
     code, _, err = run(args[:-1] + ["--hand-mass", "5"], capsys)
@@ -130,7 +129,7 @@ def test_solver_failure_exit_3(tmp_path, capsys):
     cfg.write_text("[muscles.MD]\norigin_mm = [2.0, -150.0]\nwrap_radius_mm = \"none\"\n"
                    "[muscles.AD]\nratio = 0.0\n[muscles.PD]\nratio = 0.0\n[muscles.SS]\nratio = 0.0\n"
                    "[muscles.SC]\nratio = 0.0\n[muscles.IS]\nratio = 0.0\n")
-    code, _, err = run(["sweep", "--config", str(cfg), "--from", "5", "--out", str(tmp_path / "r")], capsys)
+    code, _, err = run(["sweep", "--model", "algebraic", "--config", str(cfg), "--from", "5", "--out", str(tmp_path / "r")], capsys)
     assert code == 3 and "alpha = 5 deg" in err and err.count("\n") == 1
     assert not (tmp_path / "r").exists()
 

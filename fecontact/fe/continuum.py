@@ -66,6 +66,12 @@ class HyperelasticContinuum:
         return F, j, fit, theta, p
 
     def terms(self, st) -> DofTerms:
+        # trial states of a line search may invert elements (J <= 0): their residual is
+        # non-finite and the line search rejects them, so no warning is wanted here
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            return self._terms(st)
+
+    def _terms(self, st) -> DofTerms:
         u = st.u
         F, j, fit, theta, p = self._fields(u)
         mat = self.material

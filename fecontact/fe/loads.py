@@ -41,23 +41,28 @@ class GroundSpring:
 
 
 class AdaptiveStabilization:
-    """Springs of stiffness ``step.stabilization_N_per_mm`` from points to where they were
-    in the last converged state (``step.anchor``: positions of every point, or None = off).
+    """Springs of stiffness ``step.<k_attr>`` from points to anchors ``step.<anchor_attr>``
+    (positions of every point, or None = off); by default ``step.stabilization_N_per_mm``
+    and ``step.anchor``, the last converged (or predicted) state.
     The driver switches them on only to retry a step that failed where cables carry no
     tension (as at 180 degrees); anchored at the last converged state, their force at the
     new solution is the stiffness times the small motion of one increment (reported)."""
 
-    def __init__(self, pts):
+    def __init__(self, pts, anchor_attr: str = "anchor", k_attr: str = "stabilization_N_per_mm"):
         self.pts = np.asarray(pts, dtype=np.int64).ravel()
+        self.anchor_attr, self.k_attr = anchor_attr, k_attr
+
+    def _k(self, step) -> float:
+        return getattr(step, self.k_attr) if getattr(step, self.anchor_attr, None) is not None else 0.0
 
     def forces(self, st) -> np.ndarray:
-        anchor = getattr(st.step, "anchor", None)
+        anchor = getattr(st.step, self.anchor_attr, None)
         if anchor is None:
             return np.zeros((len(self.pts), 2))
-        return st.step.stabilization_N_per_mm * (st.x[self.pts] - anchor[self.pts])
+        return self._k(st.step) * (st.x[self.pts] - anchor[self.pts])
 
     def terms(self, st) -> PointTerms:
-        k = st.step.stabilization_N_per_mm if getattr(st.step, "anchor", None) is not None else 0.0
+        k = self._k(st.step)
         m = len(self.pts)
         return PointTerms(force_pts=self.pts, force=self.forces(st), pp_i=self.pts, pp_j=self.pts,
                           pp=np.broadcast_to(k * EYE, (m, 2, 2)).copy())

@@ -23,7 +23,7 @@ from ..fe.contact import CircleContact
 from ..fe.loads import AdaptiveStabilization, GroundSpring, PointLoad
 from ..fe.points import PointSet
 from ..fe.ratio_element import RatioElement
-from ..fe.solver import MarchOptions, NewtonOptions, StepRecord, march
+from ..fe.solver import MarchOptions, NewtonOptions, StepRecord, march, newton
 from ..fe.truss import Truss
 from ..fe_parameters import FEParameters
 from ..geometry import rotate, unit
@@ -31,6 +31,8 @@ from ..loads import gravity_direction
 from ..parameters import MUSCLES, ShoulderParameters
 
 MOMENT_LENGTH_MM = 100.0          # moments divided by this in the convergence test
+SEED_MIN_DEG = 10.0               # the free head is released into contact at this angle or above
+RELEASE_STIFFNESS_N_PER_MM = (1e4, 3e3, 1e3, 3e2, 1e2, 30.0, 10.0, 3.0, 1.0, 0.3, 0.1, 0.0)
 
 
 @dataclass(frozen=True)
@@ -42,6 +44,8 @@ class FEStep:
     alpha_st: float
     anchor: np.ndarray | None = None          # point positions for adaptive stabilisation
     stabilization_N_per_mm: float = 0.0
+    release_anchor: np.ndarray | None = None  # point positions holding the head while released
+    release_N_per_mm: float = 0.0
 
 
 @dataclass
@@ -154,10 +158,13 @@ class ShoulderFE:
         # ---- articular contact: the cartilage and its contact with the head
         self.cartilage = None
         if head == "free":
-            if cartilage is None:
-                raise ValueError("the free-head model needs a cartilage layer")
+            from .cartilage import CartilageLayer
+
+            cartilage = cartilage or CartilageLayer.default(fe)
             self.cartilage = cartilage.attach(dm, ps, centre, fe)
             comps += self.cartilage.components
+            # a spring that holds the head while it is released into contact (off otherwise)
+            comps.append(AdaptiveStabilization([centre], "release_anchor", "release_N_per_mm"))
         elif head != "pinned":
             raise ValueError(f"head must be 'pinned' or 'free', not {head!r}")
 
@@ -240,7 +247,12 @@ class ShoulderFE:
     def sweep(self, alpha_deg, on_step=None) -> "FESweep":
         """Solve at every angle of ``alpha_deg`` (degrees, in the given order), starting
         from the stress-free state at 0 degrees. Stops at the first angle that cannot be
-        solved; every converged angle is kept."""
+        solved; every converged angle is kept. With a free head, see ``sweep_free``."""
+        if self.head == "free":
+            return self.sweep_free(np.asarray(alpha_deg, dtype=float), on_step)
+        return self._march_sweep(np.asarray(alpha_deg, dtype=float), self.system, self.u0, 0.0, on_step)
+
+    def _march_sweep(self, alpha_deg, system, u0, start, on_step=None, check=True) -> "FESweep":
         fe = self.fe
         opts = NewtonOptions(atol=fe.newton_atol_N, max_iter=fe.newton_max_iter)
         gap = max(np.max(np.abs(np.diff(np.concatenate([[0.0], alpha_deg])))), 1e-9)
@@ -255,10 +267,77 @@ class ShoulderFE:
             if on_step:
                 on_step(out)
 
-        res = march(self.system, alpha_deg, self.u0, self.step, lambda u, t: u, opts, march_opts,
-                    on_step=record, start=0.0, check=self.check, fallback=self.stabilized_step)
+        res = march(system, alpha_deg, u0, self.step, lambda u, t: u, opts, march_opts,
+                    on_step=record, start=start, check=self.check if check else None,
+                    fallback=self.stabilized_step)
         return FESweep(rows, res.success, res.message, res.failed_at, res.iterations,
                        time.perf_counter() - t0, [r.x for r in res.steps])
+
+    def sweep_free(self, alpha_deg, on_step=None) -> "FESweep":
+        """Articular contact. The stress-free start (head at O, muscles slack) is no
+        equilibrium for a free head, so: solve with the head pinned up to a seed angle (the
+        first requested angle of at least ``SEED_MIN_DEG``), release it into contact there,
+        then march up through the larger requested angles and down through the smaller ones.
+        Where no equilibrium with the head in the socket exists (low angles: the arm's
+        weight pulls the head over the inferior rim) the downward march stops and says so;
+        every converged angle is kept."""
+        t0 = time.perf_counter()
+        self.no_equilibrium_below = None
+        order = np.argsort(alpha_deg, kind="stable")
+        sorted_a = alpha_deg[order]
+        above = sorted_a[sorted_a >= SEED_MIN_DEG]
+        seed = float(above[0]) if above.size else float(sorted_a[-1])
+        pinned = System(self.dofmap, self.pointset, self.system.components,
+                        fixed=np.concatenate([self.system.fixed, self.humerus[:2]]), weights=self.system.weights)
+        pre = self._march_sweep(np.array([seed]), pinned, self.u0, 0.0, check=False)
+        if not pre.success:
+            return FESweep([], False, f"the ball-socket start at {seed:g} deg failed: {pre.message}",
+                           seed, pre.iterations, time.perf_counter() - t0)
+        u = pre.states[-1].copy()
+        f_gh = pinned.residual(u, self.step(seed))[self.humerus[:2]]      # the pin's reaction
+        # release: a spring holds the head at the pin while the contact takes over: move the
+        # head against F_GH just past its nearest articular node, then soften the spring
+        st = self.system.state(u, self.step(seed))
+        d = -np.asarray(f_gh) / np.linalg.norm(f_gh)
+        gaps = self.cartilage.contact.gaps(st)
+        anchor = self.pointset.positions(u)
+        u[self.humerus[:2]] += d * (max(gaps.min(), 0.0) + 1e-6)
+        base = self.step(seed)
+        opts = NewtonOptions(atol=self.fe.newton_atol_N, max_iter=self.fe.newton_max_iter)
+        its = pre.iterations
+        for k in RELEASE_STIFFNESS_N_PER_MM:
+            step = FEStep(base.alpha_deg, base.alpha_gh, base.alpha_st, release_anchor=anchor,
+                          release_N_per_mm=k)
+            res = newton(self.system, u, step, opts)
+            its += res.nit
+            if not res.success:
+                return FESweep([], False, f"releasing the head into contact at {seed:g} deg failed "
+                               f"(holding spring {k:g} N/mm): {res.message}", seed, its,
+                               time.perf_counter() - t0)
+            u = res.x
+        up = self._march_sweep(sorted_a[sorted_a >= seed], self.system, u, seed)
+        rows, states, its = list(up.rows), list(up.states), its + up.iterations
+        success, failed = up.success, up.failed_at
+        messages = [] if up.success else [f"upward from {seed:g} deg: {up.message}"]
+        below = sorted_a[sorted_a < seed][::-1]
+        if below.size and up.rows:
+            down = self._march_sweep(below, self.system, up.states[0], seed)
+            rows += down.rows
+            states += down.states
+            its += down.iterations
+            if not down.success:
+                success, failed = False, down.failed_at if failed is None else failed
+                lowest = down.rows[-1]["alpha_deg"] if down.rows else seed
+                messages.append(f"no equilibrium with the head in the socket below {lowest:g} deg "
+                                f"(stopped at {down.failed_at:g} deg: {down.message}); the arm's weight "
+                                "pulls the head over the inferior rim where no passive structure holds it")
+                self.no_equilibrium_below = lowest
+        # back to the requested order
+        pos = {float(a): k for k, a in enumerate(alpha_deg)}
+        ranked = sorted(zip(rows, states), key=lambda rs: pos.get(float(rs[0]["alpha_deg"]), 0))
+        rows, states = [r for r, _ in ranked], [s for _, s in ranked]
+        return FESweep(rows, success, "; ".join(messages) if not success else "all targets converged",
+                       failed, its, time.perf_counter() - t0, states)
 
     def check(self, u, alpha_deg) -> str | None:
         """Why a converged state is not an equilibrium in the socket (None if it is)."""
@@ -280,12 +359,15 @@ class FESweep:
     wall_s: float
     states: list = field(repr=False, default_factory=list)
 
-    def table(self, body_weight_N: float) -> dict:
-        """The SPEC section 6 columns (plus FE columns) as arrays."""
+    def table(self, body_weight_N: float, requested=None) -> dict:
+        """The SPEC section 6 columns (plus FE columns) as arrays; with ``requested``
+        angles, one row per requested angle, NaN and converged = 0 where none converged."""
         from ..results import gh_columns
 
         if not self.rows:
             return {}
+        if requested is not None:
+            return _fill_requested(self.table(body_weight_N), requested)
         col = lambda k: np.array([r[k] for r in self.rows])  # noqa: E731
         t = {"alpha_deg": col("alpha_deg"), "alpha_gh_deg": col("alpha_gh_deg"),
              "alpha_st_deg": col("alpha_st_deg")}
@@ -298,3 +380,19 @@ class FESweep:
             if k in self.rows[0]:
                 t[k] = col(k)
         return t
+
+
+def _fill_requested(table: dict, requested) -> dict:
+    requested = np.asarray(requested, dtype=float)
+    got = {float(a): k for k, a in enumerate(table["alpha_deg"])}
+    out = {}
+    for key, col in table.items():
+        full = np.full((len(requested),) + col.shape[1:], np.nan)
+        for i, a in enumerate(requested):
+            if float(a) in got:
+                full[i] = col[got[float(a)]]
+        out[key] = full
+    out["alpha_deg"] = requested
+    out["converged"] = np.array([float(a) in got for a in requested], dtype=float)
+    out["iterations"] = np.nan_to_num(out["iterations"], nan=0.0)
+    return out
