@@ -128,7 +128,37 @@ def build_parser() -> argparse.ArgumentParser:
                         "Exit 0 only if every check passes.")
     ve.add_argument("--out", default=None, metavar="DIR", help="folder for verify.json (default: none)")
     ve.add_argument("--force", action="store_true", help="overwrite verify.json in DIR")
+    st = sub.add_parser("study", help="articular-contact studies: rotator cuff deficiency, handheld load",
+                        description="deficiency: healthy, SS, SS+IS and SS+SC+IS deficient shoulders "
+                        "(translation, contact angle); load: handheld mass 0 to 10 kg (maximal "
+                        "translation, F_GH, F_MD). Each writes one table and one figure into OUT.")
+    st.add_argument("name", choices=["deficiency", "load"], help="which study")
+    st.add_argument("--from", dest="start", type=float, default=10.0, metavar="DEG", help="first angle (default 10)")
+    st.add_argument("--to", dest="stop", type=float, default=170.0, metavar="DEG", help="last angle (default 170)")
+    st.add_argument("--step", type=float, default=10.0, metavar="DEG", help="angle step (default 10)")
+    st.add_argument("--config", metavar="FILE.toml", help="parameters (see `fecontact config`)")
+    st.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    st.add_argument("--force", action="store_true", help="overwrite results already in DIR")
     return parser
+
+
+def _cmd_study(args) -> int:
+    from .config import load_fe_parameters
+    from .io import ensure_dir, prepare_output
+    from .studies.ac_studies import deficiency_study, load_study
+    from .sweep import sweep_angles
+
+    angles = sweep_angles(args.start, args.stop, args.step)
+    params = load_parameters(args.config) if args.config else ShoulderParameters()
+    fe = load_fe_parameters(args.config) if args.config else None
+    files = {"deficiency": ("deficiency.csv", "deficiency.png"), "load": ("load.csv", "load.png")}[args.name]
+    out = ensure_dir(prepare_output(args.out, files, args.force))
+    if args.name == "deficiency":
+        deficiency_study(out, angles, params, fe)
+    else:
+        load_study(out, angles, params=params, fe=fe)
+    print(f"written to {out}")
+    return EXIT_OK
 
 
 def _cmd_verify(args) -> int:
@@ -210,7 +240,7 @@ def main(argv=None) -> int:
             parser.print_help()
             return EXIT_INPUT
         commands = {"sweep": _cmd_sweep, "config": _cmd_config, "validate": _cmd_validate,
-                    "verify": _cmd_verify}
+                    "verify": _cmd_verify, "study": _cmd_study}
         return commands[args.command](args)
     except InputError as err:
         print(f"fecontact: error: {err}", file=sys.stderr)

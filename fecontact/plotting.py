@@ -99,3 +99,39 @@ def plot_refinement(ref: dict, path) -> None:
     ax.grid(alpha=0.3, which="both")
     ax.legend()
     _save(fig, path)
+
+
+def plot_study(results: dict, path, title: str) -> None:
+    """Translation and contact angle against abduction, one curve per case."""
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for name, t in results.items():
+        ax.plot(t["alpha_deg"], t["translation_mm"], "o-", ms=3, label=name)
+        ax2.plot(t["alpha_deg"], t["contact_angle_deg"], "o-", ms=3, label=name)
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set(xlabel="abduction alpha (deg)", ylabel="head translation (mm, + superior)")
+    ax2.axhspan(RIM_ANGLE_DEG, 90, color="0.85")
+    ax2.axhspan(-90, -RIM_ANGLE_DEG, color="0.85")
+    ax2.set(xlabel="abduction alpha (deg)", ylabel="contact angle (deg)", ylim=(-45, 45))
+    for a in (ax, ax2):
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    fig.suptitle(title)
+    _save(fig, path)
+
+
+def plot_load_study(rows: dict, curves: dict, path) -> None:
+    """Fig. 3 of seed 001: translation against abduction per mass, and the maximal
+    translation against the handheld mass."""
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for name, t in curves.items():
+        ax.plot(t["alpha_deg"], t["translation_mm"], "-", label=name)
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set(xlabel="abduction alpha (deg)", ylabel="head translation (mm, + superior)")
+    ax.legend(fontsize=8)
+    ax2.plot(rows["hand_mass_kg"], rows["max_translation_mm"], "ko-", label="fecontact")
+    ax2.plot([0, 10], [0.5, 0.9], "r*", ms=10, label="seed 001 (0.5 and 0.9 mm)")
+    ax2.set(xlabel="handheld mass (kg)", ylabel="maximal superior translation (mm)")
+    ax2.legend(fontsize=8)
+    for a in (ax, ax2):
+        a.grid(alpha=0.3)
+    _save(fig, path)

@@ -1,0 +1,87 @@
+"""The articular-contact model (AC) against the algebraic model and seed 001's pattern of
+humeral translation; equilibrium of the free humerus; the low-angle non-equilibrium; the
+massive tear stopped by the MD wrap circle reaching the MD origin."""
+
+import numpy as np
+import pytest
+
+from fecontact import ShoulderParameters, solve_algebraic
+from fecontact.models.shoulder_fe import ShoulderFE
+
+P = ShoulderParameters()
+ANGLES = np.array([3.0, 10.0, 30.0, 60.0, 90.0, 120.0, 160.0])
+
+
+@pytest.fixture(scope="module")
+def healthy():
+    model = ShoulderFE(P, head="free")
+    sweep = model.sweep(ANGLES)
+    assert sweep.success, sweep.message
+    return model, sweep, sweep.table(P.body_weight_N, ANGLES)
+
+
+def test_gh_force_and_contact_angle_close_to_algebraic(healthy):
+    _, _, t = healthy
+    alg = solve_algebraic(P, ANGLES).table()
+    inside = np.abs(t["contact_angle_deg"]) < 33.0
+    assert inside[1:].all()
+    rel = np.abs(t["F_GH_N"] - alg["F_GH_N"]) / alg["F_GH_N"]
+    assert rel[ANGLES >= 10].max() < 0.02
+    assert np.abs(t["contact_angle_deg"] - alg["contact_angle_deg"])[ANGLES >= 10].max() < 1.0
+
+
+def test_translation_follows_the_papers_pattern(healthy):
+    _, _, t = healthy
+    y = dict(zip(ANGLES, t["translation_mm"]))
+    assert 0.3 < y[30.0] < 0.7                 # about 0.5 mm above centre at 30 degrees
+    assert y[30.0] - y[3.0] > 1.0              # the initial superior translation
+    assert y[60.0] < y[30.0] and y[90.0] < y[60.0] and y[120.0] < y[90.0]   # down from 60
+    assert abs(y[120.0]) < 0.15                # centred at 120
+    assert -0.7 < y[160.0] < -0.3              # about 0.5 mm below at 160
+    # the rigid-geometry estimate: (2 mm + compression) sin(beta), sign and size
+    beta = np.radians(t["contact_angle_deg"])
+    est = 2.0 * np.sin(beta)
+    assert np.all(np.sign(t["translation_mm"][1:]) == np.sign(est[1:]))
+    assert np.all(np.abs(t["translation_mm"][1:]) >= np.abs(est[1:]) * 0.9)
+
+
+def test_contact_force_balances_every_other_force_on_the_humerus(healthy):
+    model, sweep, _ = healthy
+    hum = model.humerus[:2]
+    for row, u in zip(sweep.rows, sweep.states):
+        terms = model.system.terms(u, model.step(row["alpha_deg"]))
+        others = np.zeros(2)
+        for comp, term in zip(model.system.components, terms):
+            if comp is model.cartilage.contact:
+                continue
+            for k, d in enumerate(hum):
+                others[k] += term.res[term.res_dofs == d].sum()
+        # the rest of the residual at the head centre is what the glenoid must supply
+        assert np.allclose(others, row["F_GH"], rtol=1e-8, atol=1e-8 * np.linalg.norm(row["F_GH"]))
+        assert row["max_pressure_MPa"] > 0 and row["contact_width_mm"] > 0
+
+
+def test_no_equilibrium_at_the_lowest_angles_is_reported():
+    model = ShoulderFE(P, head="free")
+    sweep = model.sweep(np.array([0.0, 2.0, 10.0]))
+    assert not sweep.success
+    assert "no equilibrium with the head in the socket" in sweep.message
+    assert [r["alpha_deg"] for r in sweep.rows] == [10.0]
+    t = sweep.table(750.0, [0.0, 2.0, 10.0])
+    assert list(t["converged"]) == [0.0, 0.0, 1.0] and np.isnan(t["F_GH_N"][0])
+
+
+def test_massive_tear_migrates_up_until_the_md_circle_meets_the_md_origin():
+    p = P.with_deficient(["SS", "SC", "IS"])
+    model = ShoulderFE(p, head="free")
+    sweep = model.sweep(np.array([30.0]))
+    assert sweep.success, sweep.message
+    row, u = sweep.rows[0], sweep.states[0]
+    assert 2.5 < row["translation_mm"] < 3.5                    # paper: centre 3 mm above
+    centre = np.array([row["head_x_mm"], row["head_y_mm"]])
+    gap = np.linalg.norm(np.array(p.muscles["MD"].origin_mm) - centre) - p.muscles["MD"].wrap_radius_mm
+    assert abs(gap) < 1e-2                         # the MD origin has reached its wrap circle
+    st = model.system.state(u, model.step(30.0))
+    c = model.md_chain.contact
+    near = np.linalg.norm(st.x[c.pts] - np.array(p.muscles["MD"].origin_mm), axis=1) < 1.0
+    assert np.linalg.norm(c.forces(st)[near].sum(axis=0)) > 1.0        # and carries load there
