@@ -105,6 +105,9 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--out", required=True, metavar="DIR", help="output folder")
     sw.add_argument("--force", action="store_true", help="overwrite results already in DIR")
     sw.add_argument("--no-figures", action="store_true", help="write the table and metadata only")
+    sw.add_argument("--fields", action="store_true", help="finite-element models: also write ParaView "
+                    "files (OUT/fields.pvd, OUT/fields/*.vtu: deformed cartilage with displacement, "
+                    "contact pressure, von Mises and hydrostatic stress; head and muscle paths)")
 
     cf = sub.add_parser("config", help="write the parameters (defaults or FILE plus options) as TOML",
                         description="Write every parameter as a TOML file to start a config from.")
@@ -202,7 +205,10 @@ def _cmd_sweep(args) -> int:
     params = _parameters(args)
     prepare_output(args.out, SWEEP_FILES, args.force)     # refuse before computing
     fe = _fe_parameters(args)
-    table, meta = run_sweep(args.model, params, angles, fe, progress=sys.stderr.isatty())
+    if args.fields and args.model == "algebraic":
+        raise InputError("--fields", "field output needs a finite-element model (--model bs or ac)")
+    table, meta = run_sweep(args.model, params, angles, fe, progress=sys.stderr.isatty(),
+                            fields_dir=args.out if args.fields else None)
     meta["command"] = " ".join(["fecontact"] + sys.argv[1:])
     out = write_sweep(args.out, args.model, table, meta, figures=not args.no_figures,
                       force=args.force)

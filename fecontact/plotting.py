@@ -135,3 +135,33 @@ def plot_load_study(rows: dict, curves: dict, path) -> None:
     for a in (ax, ax2):
         a.grid(alpha=0.3)
     _save(fig, path)
+
+
+def plot_fig2(tables: dict, path) -> None:
+    """Seed 001 Fig. 2: F_GH (%BW) and contact angle for the algebraic, BS and AC models."""
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    styles = {"algebraic": ("k-", None), "BS": ("bo", 3), "AC": ("r^", 3)}
+    for name, t in tables.items():
+        fmt, ms = styles.get(name, ("g-", None))
+        every = 1 if ms is None else 5
+        ax.plot(t["alpha_deg"][::every], 100 * t["F_GH_BW"][::every], fmt, ms=ms, label=name)
+        ax2.plot(t["alpha_deg"][::every], t["contact_angle_deg"][::every], fmt, ms=ms, label=name)
+    ax.set(xlabel="abduction alpha (deg)", ylabel="F_GH (%BW)")
+    ax2.axhspan(RIM_ANGLE_DEG, 90, color="0.85", label="subluxation zones")
+    ax2.axhspan(-90, -RIM_ANGLE_DEG, color="0.85")
+    ax2.set(xlabel="abduction alpha (deg)", ylabel="contact angle (deg, + superior)", ylim=(-60, 45))
+    for a in (ax, ax2):
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    _save(fig, path)
+
+
+def plot_pressure_profiles(profiles: dict, arc_mm, path) -> None:
+    """Contact pressure along the glenoid arc (from the superior rim) at chosen angles."""
+    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    for label, p in profiles.items():
+        ax.plot(arc_mm, p, "-", label=label)
+    ax.set(xlabel="arc length from the superior rim (mm)", ylabel="contact pressure (MPa)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    _save(fig, path)

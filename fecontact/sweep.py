@@ -22,7 +22,7 @@ from .parameters import ShoulderParameters
 from .results import RIM_ANGLE_DEG, columns_for
 
 MODELS = ("algebraic", "bs", "ac")
-SWEEP_FILES = ("sweep.csv", "sweep.json", "summary.txt", "forces.png", "contact_angle.png")
+SWEEP_FILES = ("sweep.csv", "sweep.json", "summary.txt", "forces.png", "contact_angle.png", "fields.pvd")
 
 
 def sweep_angles(start: float, stop: float, step: float) -> np.ndarray:
@@ -40,7 +40,7 @@ def sweep_angles(start: float, stop: float, step: float) -> np.ndarray:
 
 
 def run_sweep(model: str, params: ShoulderParameters, angles, fe: FEParameters | None = None,
-              progress: bool = False) -> tuple[dict, dict]:
+              progress: bool = False, fields_dir=None) -> tuple[dict, dict]:
     """Run ``model`` at ``angles`` (deg): returns the table (SPEC section 6 columns) and
     metadata (model, every parameter, version, timings; FE: iterations, solver message).
     A finite-element run that stops early returns the converged rows with
@@ -55,6 +55,10 @@ def run_sweep(model: str, params: ShoulderParameters, angles, fe: FEParameters |
         fe = fe or FEParameters()
         sweep, built = _fe_sweep(model, params, fe, angles, progress)
         table = sweep.table(params.body_weight_N, angles)
+        if fields_dir is not None:
+            from .fields import write_fields
+
+            write_fields(built, sweep, ensure_dir(fields_dir))
         below = getattr(built, "no_equilibrium_below", None)
         extra = {"success": sweep.success, "message": sweep.message, "failed_at_deg": sweep.failed_at,
                  "no_equilibrium_below_deg": below,

@@ -44,7 +44,11 @@ class CartilageLayer:
         nd = self.cont.node_dofs(self.surface)
         pts = [ps.add_node(self.mesh.p[:, n], nd[i, 0], nd[i, 1]) for i, n in enumerate(self.surface)]
         lam = dm.add("head_contact", len(pts))
-        self.contact = CircleContact(pts, head_centre, self.head_radius_mm, lam, complementarity_scale=1.0)
+        # complementarity scale ~ the layer's contact stiffness per node (N/mm): keeps the
+        # active-set decisions balanced from compressible to nearly incompressible layers
+        k = self.material.bulk_modulus * self.thickness_mm * fe.mesh_size_mm / fe.cartilage_mid_mm
+        self.contact = CircleContact(pts, head_centre, self.head_radius_mm, lam, complementarity_scale=k,
+                                     gap_tolerance=1e-8)
         self.fixed_dofs = self.cont.node_dofs(node_set(self.mesh, "bone")).ravel()
         self.components = [self.cont, self.contact]
         x = self.mesh.p[:, self.surface].T

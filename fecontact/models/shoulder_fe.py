@@ -303,7 +303,9 @@ class ShoulderFE:
         anchor = self.pointset.positions(u)
         u[self.humerus[:2]] += d * (max(gaps.min(), 0.0) + 1e-6)
         base = self.step(seed)
-        opts = NewtonOptions(atol=self.fe.newton_atol_N, max_iter=self.fe.newton_max_iter)
+        # the contact is taking over from the spring: a careful line search, more patience
+        opts = NewtonOptions(atol=self.fe.newton_atol_N, max_iter=max(60, self.fe.newton_max_iter),
+                             accept_growth=10.0, stall_iterations=30)
         its = pre.iterations
         for k in RELEASE_STIFFNESS_N_PER_MM:
             step = FEStep(base.alpha_deg, base.alpha_gh, base.alpha_st, release_anchor=anchor,
