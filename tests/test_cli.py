@@ -27,7 +27,7 @@ def test_sweep_writes_table_json_figures(tmp_path, capsys):
     code, stdout, _ = run(["sweep", "--model", "algebraic", "--from", "1", "--to", "180",
                            "--step", "1", "--out", str(out)], capsys)
     assert code == 0 and "peak F_GH" in stdout
-    assert sorted(p.name for p in out.iterdir()) == sorted(SWEEP_FILES)
+    assert sorted(p.name for p in out.iterdir()) == sorted(set(SWEEP_FILES) - {"fields.pvd"})
     header = (out / "sweep.csv").read_text().splitlines()[0].split(",")
     assert header == columns_for("algebraic") == BASE_COLUMNS
     table = read_table(out / "sweep.csv")
@@ -149,3 +149,26 @@ def test_console_entry_point(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "fecontact", "sweep", "--step", "0", "--out",
                            str(tmp_path / "x")], capture_output=True, text=True)
     assert proc.returncode == 2 and proc.stderr.startswith("fecontact: error: --step")
+
+
+def test_fields_need_a_finite_element_model(tmp_path, capsys):
+    code, _, err = run(["sweep", "--model", "algebraic", "--fields", "--out", str(tmp_path / "r")], capsys)
+    assert code == 2 and "--fields" in err and not (tmp_path / "r").exists()
+
+
+def test_fe_sweep_writes_fields_and_the_fe_columns(tmp_path, capsys):
+    import meshio
+
+    out = tmp_path / "r"
+    code, _, _ = run(["sweep", "--model", "ac", "--from", "30", "--to", "60", "--step", "30", "--fields",
+                      "--no-figures", "--out", str(out)], capsys)
+    assert code == 0
+    header = (out / "sweep.csv").read_text().splitlines()[0].split(",")
+    assert header == columns_for("ac")
+    t = read_table(out / "sweep.csv")
+    assert list(t["converged"]) == [1.0, 1.0] and np.all(t["max_pressure_MPa"] > 0)
+    m = meshio.read(out / "fields" / "cartilage_0000.vtu")
+    assert m.point_data["displacement_mm"].shape[1] == 3
+    assert m.point_data["contact_pressure_MPa"].max() == pytest.approx(t["max_pressure_MPa"][0], rel=1e-12)
+    assert "von_mises_MPa" in m.cell_data and "hydrostatic_MPa" in m.cell_data
+    assert (out / "fields.pvd").read_text().count("<DataSet") == 4
