@@ -167,7 +167,8 @@ def write_sweep(out_dir, model: str, table: dict, meta: dict, figures: bool = Tr
     """Write sweep.csv, sweep.json and (optionally) the figures into ``out_dir``."""
     from .plotting import plot_contact_angle, plot_forces  # matplotlib only when drawing
 
-    out = ensure_dir(prepare_output(out_dir, SWEEP_FILES, force))
+    # fields.pvd may just have been written by this run (the CLI checked the folder before)
+    out = ensure_dir(prepare_output(out_dir, [f for f in SWEEP_FILES if f != "fields.pvd"], force))
     t0 = time.perf_counter()
     write_table(out / "sweep.csv", table, columns_for(model)) if table else None
     text = summary(model, table) + ("" if meta.get("success", True) else f"stopped: {meta['message']}\n")
