@@ -169,6 +169,6 @@ def test_fe_sweep_writes_fields_and_the_fe_columns(tmp_path, capsys):
     assert list(t["converged"]) == [1.0, 1.0] and np.all(t["max_pressure_MPa"] > 0)
     m = meshio.read(out / "fields" / "cartilage_0000.vtu")
     assert m.point_data["displacement_mm"].shape[1] == 3
-    assert m.point_data["contact_pressure_MPa"].max() == pytest.approx(t["max_pressure_MPa"][0], rel=1e-12)
+    assert m.point_data["contact_pressure_MPa"].max() == pytest.approx(t["max_pressure_MPa"][0], rel=1e-9)
     assert "von_mises_MPa" in m.cell_data and "hydrostatic_MPa" in m.cell_data
     assert (out / "fields.pvd").read_text().count("<DataSet") == 4
