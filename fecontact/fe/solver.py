@@ -127,9 +127,11 @@ class MarchResult:
     message: str
     failed_at: float | None = None
     failure: NewtonResult | None = None
+    wasted_iterations: int = 0    # spent on the target that could not be reached
 
     @property
     def iterations(self) -> int:
+        """Newton iterations of the converged targets (including their cut-back attempts)."""
         return sum(s.iterations for s in self.steps)
 
 
@@ -168,7 +170,7 @@ def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Cal
                 if abs(target - t_try) <= 1e-12 * max(1.0, abs(target)):
                     t_try = target
             step = make_step(t_try)
-            if fallback is not None and not history:
+            if fallback is not None and not history and fallback(t_try, u_cur) is not None:
                 # the start state is stress-free: stabilise the first increment, then polish
                 res, step, n = _solve_with_fallback(system, prescribe(u_cur.copy(), t_try), step,
                                                     lambda u: fallback(t_try, u), newton_options)
@@ -184,20 +186,23 @@ def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Cal
                     nit += res.nit
                     res_hist.extend(res.residuals)
                 if not res.success and fallback is not None:
+                    failed = res
                     res, step, n = _solve_with_fallback(system, guess, step,
                                                         lambda u: fallback(t_try, u), newton_options)
                     nit += n
                     res_hist.extend(res.residuals)
+                    if not res.success and n == 0:
+                        res = failed                        # keep the real reason
             if not res.success:
                 frac *= 0.5
                 if gap == 0.0 or frac < opt.min_fraction:
                     return MarchResult(steps, False, f"at {t_try:g}: {res.message} (increment cut "
                                        f"back to {frac * 2 * abs(gap):.3g} without convergence)",
-                                       t_try, res)
+                                       t_try, res, nit)
                 continue
             reason = check(res.x, t_try) if check else None
             if reason:
-                return MarchResult(steps, False, f"at {t_try:g}: {reason}", t_try, res)
+                return MarchResult(steps, False, f"at {t_try:g}: {reason}", t_try, res, nit)
             nsub += 1
             t_cur, u_cur = t_try, res.x
             history = (history + [(t_cur, u_cur)])[-3:]
@@ -219,6 +224,8 @@ def _solve_with_fallback(system, guess, step, fallback, options, anchor_updates:
     polish with the plain step; where the plain step fails (slack cables) keep the last
     stabilised solution. Returns (result, the step object of the kept solution, iterations)."""
     stabilized = fallback(guess)
+    if stabilized is None:                                # not applicable here
+        return NewtonResult(guess, False, "no stabilised retry for this state", 0), step, 0
     res = newton(system, guess, stabilized, options)
     nit = res.nit
     if not res.success:

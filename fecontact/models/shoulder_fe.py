@@ -31,6 +31,7 @@ from ..loads import gravity_direction
 from ..parameters import MUSCLES, ShoulderParameters
 
 MOMENT_LENGTH_MM = 100.0          # moments divided by this in the convergence test
+SLACK_TENSION_N = 5.0             # below this MD tension a failed step is retried stabilised
 SEED_MIN_DEG = 10.0               # the free head is released into contact at this angle or above
 RELEASE_STIFFNESS_N_PER_MM = (1e4, 3e3, 1e3, 3e2, 1e2, 30.0, 10.0, 3.0, 1.0, 0.3, 0.1, 0.0)
 
@@ -211,10 +212,13 @@ class ShoulderFE:
         gh, st = self.params.split_abduction(alpha_deg)
         return FEStep(float(alpha_deg), float(np.radians(gh)), float(np.radians(st)))
 
-    def stabilized_step(self, alpha_deg: float, u_anchor) -> FEStep:
+    def stabilized_step(self, alpha_deg: float, u_anchor) -> FEStep | None:
         """The step with springs anchoring the cable nodes at their positions in
         ``u_anchor`` (the predicted state; ``adaptive_stabilization_N_per_mm``): the retry
-        for slack cables."""
+        for slack cables. None (no retry) where the MD carries tension: then a failure is
+        not the slack-cable singularity and stabilising would only cost iterations."""
+        if abs(u_anchor[self.tension_dof]) > SLACK_TENSION_N:
+            return None
         s = self.step(alpha_deg)
         return FEStep(s.alpha_deg, s.alpha_gh, s.alpha_st, self.pointset.positions(u_anchor),
                       self.fe.adaptive_stabilization_N_per_mm)
@@ -270,7 +274,7 @@ class ShoulderFE:
         res = march(system, alpha_deg, u0, self.step, lambda u, t: u, opts, march_opts,
                     on_step=record, start=start, check=self.check if check else None,
                     fallback=self.stabilized_step)
-        return FESweep(rows, res.success, res.message, res.failed_at, res.iterations,
+        return FESweep(rows, res.success, res.message, res.failed_at, res.iterations + res.wasted_iterations,
                        time.perf_counter() - t0, [r.x for r in res.steps])
 
     def sweep_free(self, alpha_deg, on_step=None) -> "FESweep":
