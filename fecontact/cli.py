@@ -10,6 +10,8 @@ import argparse
 import sys
 import time
 
+import numpy as np
+
 from . import __version__
 from .config import load_parameters, save_parameters
 from .errors import InputError, SolverError
@@ -142,7 +144,48 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--config", metavar="FILE.toml", help="parameters (see `fecontact config`)")
     st.add_argument("--out", required=True, metavar="DIR", help="output folder")
     st.add_argument("--force", action="store_true", help="overwrite results already in DIR")
+    r3 = sub.add_parser("recruit3d", help="3D recruitment (seed 000): pseudo-inverse and null-space QP",
+                        description="Drive the 3D rigid shoulder of seed 000 through a movement (slow, "
+                        "rotation, fast, invivo, or a .mot/.csv file with plane_elv, shoulder_elv, "
+                        "axial_rot in degrees) and write OUT/recruit3d.csv (per frame: angles, Q, "
+                        "forces and % Fmax, reaction in thorax and glenoid frames, %BW, glenoid-plane "
+                        "direction, stability ratio, solve time), recruit3d.json and recruit3d.png.")
+    r3.add_argument("--movement", default="slow", metavar="NAME|FILE", help="slow, rotation, fast, invivo or a file")
+    r3.add_argument("--hand-mass", type=float, default=0.0, metavar="KG", help="handheld mass at 0.64 m")
+    r3.add_argument("--step", type=float, default=0.01, metavar="S", help="time step of the paper's movements (s)")
+    r3.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    r3.add_argument("--force", action="store_true", help="overwrite results already in DIR")
     return parser
+
+
+def _cmd_recruit3d(args) -> int:
+    from pathlib import Path
+
+    from .io import ensure_dir, prepare_output, write_json, write_table
+    from .movements import paper_movement, read_motion
+    from .parameters3d import Shoulder3DParameters
+    from .plotting import plot_recruit3d
+    from .studies.recruit3d_run import run_motion
+
+    try:
+        p = Shoulder3DParameters(hand_mass_kg=args.hand_mass)
+    except InputError as err:
+        raise InputError("--hand-mass", err.problem) from None
+    if not (args.step > 0):
+        raise InputError("--step", f"{args.step:g} s not allowed: the step must be > 0 s")
+    if Path(args.movement).suffix.lower() in (".mot", ".csv"):
+        motion = read_motion(args.movement)
+    else:
+        motion = paper_movement(args.movement, args.step)
+    out = ensure_dir(prepare_output(args.out, ("recruit3d.csv", "recruit3d.json", "recruit3d.png"), args.force))
+    table, meta = run_motion(p, motion)
+    write_table(out / "recruit3d.csv", table, list(table))
+    write_json(out / "recruit3d.json", dict(meta, hand_mass_kg=args.hand_mass, version=__version__))
+    plot_recruit3d(table, out / "recruit3d.png", motion.name)
+    ok = table["status_ok"] > 0
+    print(f"{motion.name}: {len(ok)} frames, peak reaction {100 * np.nanmax(table['R_BW']):.1f} %BW, "
+          f"{int((~ok).sum())} infeasible frames, {meta['wall_s']:.2f} s; written to {out}")
+    return EXIT_OK if ok.all() else EXIT_SOLVER
 
 
 def _cmd_study(args) -> int:
@@ -246,7 +289,7 @@ def main(argv=None) -> int:
             parser.print_help()
             return EXIT_INPUT
         commands = {"sweep": _cmd_sweep, "config": _cmd_config, "validate": _cmd_validate,
-                    "verify": _cmd_verify, "study": _cmd_study}
+                    "verify": _cmd_verify, "study": _cmd_study, "recruit3d": _cmd_recruit3d}
         return commands[args.command](args)
     except InputError as err:
         print(f"fecontact: error: {err}", file=sys.stderr)

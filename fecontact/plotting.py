@@ -165,3 +165,20 @@ def plot_pressure_profiles(profiles: dict, arc_mm, path) -> None:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     _save(fig, path)
+
+
+def plot_recruit3d(table: dict, path, title: str = "") -> None:
+    """Seed 000 Fig. 4 style: muscle forces (% Fmax) and joint reaction (%BW) against elevation."""
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    elev = -table["theta_deg"]
+    for m in MUSCLES:
+        ax.plot(elev, table[f"F_{m}_pct_Fmax"], label=m)
+    ax.set(xlabel="elevation (deg)", ylabel="muscle force (% Fmax)")
+    ax.legend(fontsize=8, ncol=2)
+    ax2.plot(elev, 100 * table["R_BW"], "k-")
+    ax2.set(xlabel="elevation (deg)", ylabel="joint reaction (%BW)")
+    for a in (ax, ax2):
+        a.grid(alpha=0.3)
+    if title:
+        fig.suptitle(title)
+    _save(fig, path)

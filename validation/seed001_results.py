@@ -95,6 +95,7 @@ def main(out: Path, quick: bool):
     # sensitivity: thickness and Poisson ratio
     sens = {"thickness_mm": [], "poisson": [], "bulk_modulus_MPa": [], "translation_30_mm": [],
             "translation_90_mm": [], "max_translation_10kg_mm": [], "converged": []}
+    why = []
     for thick in (1.0, 5.0, 10.0, 25.0):
         for nu in (0.45, 0.49, 0.4999):
             k_bulk = NeoHookean.from_poisson(1.8, nu).bulk_modulus
@@ -109,7 +110,23 @@ def main(out: Path, quick: bool):
             sens["translation_90_mm"].append(t["translation_mm"][1] if t else np.nan)
             sens["max_translation_10kg_mm"].append(np.nanmax(t10["translation_mm"][good10]) if good10.any() else np.nan)
             sens["converged"].append(float(sw.success and sw10.success))
+            why.append("; ".join(m for m in ((f"30/90 deg: {sw.message[:160]}" if not sw.success else ""),
+                                             (f"10 kg: {sw10.message[:160]}" if not sw10.success else "")) if m))
     write_table(out / "sensitivity.csv", sens, list(sens))
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
+    for nu in (0.45, 0.49, 0.4999):
+        sel = [k for k, v in enumerate(sens["poisson"]) if v == nu]
+        th = [sens["thickness_mm"][k] for k in sel]
+        for ax, key in zip(axes, ("translation_30_mm", "translation_90_mm", "max_translation_10kg_mm")):
+            ax.plot(th, [sens[key][k] for k in sel], "o-", label=f"nu = {nu:g}")
+            ax.set(xlabel="out-of-plane thickness (mm)", ylabel=key.replace("_", " "), xscale="log")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.savefig(out / "sensitivity.png", dpi=120)
+    plt.close(fig)
 
     rows = [
         ("AC F_GH vs algebraic, max rel. difference 10-170 deg", "very close (Fig. 2)",
@@ -140,10 +157,10 @@ def main(out: Path, quick: bool):
            zip(conv["mesh_mm"], conv["alpha_deg"], conv["translation_mm"], conv["max_pressure_MPa"], conv["contact_width_mm"])]
     md += ["", "Observed orders (30, 90, 150 deg): " + "; ".join(f"{c}: " + ", ".join(f"{o:.2f}" for o in v) for c, v in orders.items())]
     md += ["", "## Sensitivity to thickness and Poisson ratio", "",
-           "| thickness (mm) | Poisson | K (MPa) | translation 30 deg | translation 90 deg | max translation 10 kg | solved |",
-           "| --- | --- | --- | --- | --- | --- | --- |"]
-    md += [f"| {a:g} | {b:g} | {c:.1f} | {d:.3f} | {e:.3f} | {f:.3f} | {'yes' if g else 'no'} |" for a, b, c, d, e, f, g in
-           zip(*[sens[k] for k in sens])]
+           "| thickness (mm) | Poisson | K (MPa) | translation 30 deg | translation 90 deg | max translation 10 kg | solved | where and why not |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    md += [f"| {a:g} | {b:g} | {c:.1f} | {d:.3f} | {e:.3f} | {f:.3f} | {'yes' if g else 'no'} | {w} |" for (a, b, c, d, e, f, g), w in
+           zip(zip(*[sens[k] for k in sens]), why)]
     md += ["", f"Wall time: {time.perf_counter() - t0:.0f} s."]
     text = "\n".join(md) + "\n"
     (out / "seed001_results.md").write_text(text)
