@@ -40,3 +40,22 @@ def _interval(low, high, low_open, high_open) -> str:
         return "inf" if x == math.inf else "-inf" if x == -math.inf else f"{x:g}"
     return f"{'(' if low_open or low == -math.inf else '['}{fmt(low)}, {fmt(high)}{')' if high_open or high == math.inf else ']'}"
 
+
+
+def muscle_set(muscles: dict, names) -> dict:
+    """Every one of ``names`` present, no other, each checked by its own ``checked(name)``."""
+    unknown = [k for k in muscles if k not in names]
+    if unknown:
+        raise InputError(f"muscles.{unknown[0]}", f"unknown muscle; allowed: {', '.join(names)}")
+    missing = [k for k in names if k not in muscles]
+    if missing:
+        raise InputError(f"muscles.{missing[0]}", f"missing; all of {', '.join(names)} are required")
+    return {k: muscles[k].checked(k) for k in names}
+
+
+def frozen_numbers(obj, spec: dict, integers=()) -> None:
+    """Validate the number fields ``spec`` (name -> interval keywords of :func:`number`) of a
+    frozen dataclass in place."""
+    for name, kw in spec.items():
+        v = number(name, getattr(obj, name), **kw)
+        object.__setattr__(obj, name, int(v) if name in integers else v)

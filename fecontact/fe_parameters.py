@@ -69,9 +69,7 @@ class FEParameters:
             "rim_angle_deg": dict(low=1.0, high=89.0), "newton_atol_N": pos,
             "newton_max_iter": dict(low=1, high=1000), "min_increment_deg": pos,
         }
-        for name, kw in spec.items():
-            v = checks.number(name, getattr(self, name), **kw)
-            object.__setattr__(self, name, int(v) if name == "newton_max_iter" else v)
+        checks.frozen_numbers(self, spec, integers=("newton_max_iter",))
         if self.articular_radius_mm <= self.head_radius_mm:
             raise checks.InputError("articular_radius_mm", f"{self.articular_radius_mm:g} must exceed "
                                     f"head_radius_mm ({self.head_radius_mm:g})")

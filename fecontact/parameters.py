@@ -102,18 +102,11 @@ class ShoulderParameters:
     body_weight_N: float = 750.0
 
     def __post_init__(self):
-        unknown = [k for k in self.muscles if k not in MUSCLES]
-        if unknown:
-            raise InputError(f"muscles.{unknown[0]}", f"unknown muscle; allowed: {', '.join(MUSCLES)}")
-        missing = [k for k in MUSCLES if k not in self.muscles]
-        if missing:
-            raise InputError(f"muscles.{missing[0]}", f"missing; all of {', '.join(MUSCLES)} are required")
-        object.__setattr__(self, "muscles", {k: self.muscles[k].checked(k) for k in MUSCLES})
+        object.__setattr__(self, "muscles", checks.muscle_set(self.muscles, MUSCLES))
         pos = dict(low=0.0, low_open=True)
-        for name, kw in (("arm_mass_kg", pos), ("arm_com_mm", pos), ("hand_mass_kg", dict(low=0.0)),
-                         ("hand_distance_mm", pos), ("rhythm", pos), ("gravity_m_s2", pos),
-                         ("body_weight_N", pos)):
-            object.__setattr__(self, name, checks.number(name, getattr(self, name), **kw))
+        checks.frozen_numbers(self, {"arm_mass_kg": pos, "arm_com_mm": pos, "hand_mass_kg": dict(low=0.0),
+                                     "hand_distance_mm": pos, "rhythm": pos, "gravity_m_s2": pos,
+                                     "body_weight_N": pos})
 
     # -- derived quantities --------------------------------------------------------------
     @property

@@ -83,21 +83,14 @@ class Shoulder3DParameters:
     glenoid_posterior_deg: float = 5.0
 
     def __post_init__(self):
-        unknown = [k for k in self.muscles if k not in MUSCLES]
-        if unknown:
-            raise InputError(f"muscles.{unknown[0]}", f"unknown muscle; allowed: {', '.join(MUSCLES)}")
-        missing = [k for k in MUSCLES if k not in self.muscles]
-        if missing:
-            raise InputError(f"muscles.{missing[0]}", f"missing; all of {', '.join(MUSCLES)} are required")
-        object.__setattr__(self, "muscles", {k: self.muscles[k].checked(k) for k in MUSCLES})
+        object.__setattr__(self, "muscles", checks.muscle_set(self.muscles, MUSCLES))
         pos = dict(low=0.0, low_open=True)
-        spec = {"arm_weight_N": pos, "arm_com_m": pos, "inertia_long": dict(low=0.0),
-                "inertia_transverse": dict(low=0.0), "stress_limit_N_cm2": pos, "rhythm": pos,
-                "gravity_m_s2": pos, "hand_mass_kg": dict(low=0.0), "hand_distance_m": pos,
-                "body_weight_N": pos, "glenoid_inferior_deg": dict(low=-45.0, high=45.0),
-                "glenoid_posterior_deg": dict(low=-45.0, high=45.0)}
-        for name, kw in spec.items():
-            object.__setattr__(self, name, checks.number(name, getattr(self, name), **kw))
+        checks.frozen_numbers(self, {
+            "arm_weight_N": pos, "arm_com_m": pos, "inertia_long": dict(low=0.0),
+            "inertia_transverse": dict(low=0.0), "stress_limit_N_cm2": pos, "rhythm": pos,
+            "gravity_m_s2": pos, "hand_mass_kg": dict(low=0.0), "hand_distance_m": pos,
+            "body_weight_N": pos, "glenoid_inferior_deg": dict(low=-45.0, high=45.0),
+            "glenoid_posterior_deg": dict(low=-45.0, high=45.0)})
 
     @property
     def pcsa(self) -> np.ndarray:

@@ -6,7 +6,7 @@ checked in SPEC section 4."""
 import numpy as np
 import pytest
 
-from fecontact.kinematics3d import (generalized_force, inertia_joint, jacobian, paper_projection,
+from fecontact.kinematics3d import (generalized_force, jacobian, paper_projection,
                                     rotation, weight_moment)
 from fecontact.models.recruitment3d import direct_qp, moment_arms, muscle_geometry, recruit
 from fecontact.movements import paper_movement

@@ -137,7 +137,7 @@ def main(out: Path, quick: bool):
          f"{100 * np.nanmax(np.abs(bs['F_GH_N'] - alg['F_GH_N'])[angles >= 3] / alg['F_GH_N'][angles >= 3]):.4f} % (F_GH)", "see fecontact validate"),
         ("Newton iterations, BS whole range", "50 (Abaqus)", f"{bs_sweep.iterations} at {step:g} deg output", "prescribed-angle steps, see README"),
         ("superior translation 0 to 30 deg (mm)", "2.5", f"{y[30.0] - y[first]:.2f} (from {first:g} deg)",
-         f"no equilibrium below ~3 deg: the head hangs on nothing there"),
+         "no equilibrium below ~3 deg: the head hangs on nothing there"),
         ("head centre at 30 deg (mm)", "+0.5", f"{y[30.0]:+.2f}", ""),
         ("head centre at 120 deg (mm)", "0 (centred)", f"{y[120.0]:+.2f}", ""),
         ("head centre at 160 deg (mm)", "-0.5", f"{y[160.0]:+.2f}", ""),
