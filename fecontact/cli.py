@@ -103,6 +103,8 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--to", dest="stop", type=float, default=180.0, metavar="DEG",
                     help="last abduction angle (default 180)")
     sw.add_argument("--step", type=float, default=1.0, metavar="DEG", help="angle step (default 1)")
+    sw.add_argument("--reverse", action="store_true", help="walk the same angles downwards, from TO to "
+                    "FROM (finite-element models: the path is marched backwards; rows in that order)")
     _add_parameter_options(sw)
     sw.add_argument("--out", required=True, metavar="DIR", help="output folder")
     sw.add_argument("--force", action="store_true", help="overwrite results already in DIR")
@@ -245,6 +247,8 @@ def _cmd_sweep(args) -> int:
 
     t0 = time.perf_counter()
     angles = sweep_angles(args.start, args.stop, args.step)
+    if args.reverse:
+        angles = angles[::-1]
     params = _parameters(args)
     prepare_output(args.out, SWEEP_FILES, args.force)     # refuse before computing
     fe = _fe_parameters(args)

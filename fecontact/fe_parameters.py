@@ -52,8 +52,8 @@ class FEParameters:
     cartilage_mid_mm: float = 2.0
     rim_angle_deg: float = 33.0
     newton_atol_N: float = 1.0e-7
-    newton_max_iter: int = 25
-    min_increment_deg: float = 1.0e-2
+    newton_max_iter: int = 15
+    min_increment_deg: float = 0.05
 
     def __post_init__(self):
         pos = dict(low=0.0, low_open=True)

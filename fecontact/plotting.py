@@ -182,3 +182,22 @@ def plot_recruit3d(table: dict, path, title: str = "") -> None:
     if title:
         fig.suptitle(title)
     _save(fig, path)
+
+
+def plot_translation(table: dict, path, title: str = "") -> None:
+    """Seed 001 Fig. 3 left: head translation, with peak pressure and contact width."""
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    a = table["alpha_deg"]
+    ax.plot(a, table["translation_mm"], "k-")
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set(xlabel="abduction alpha (deg)", ylabel="head translation (mm, + superior)")
+    ax2.plot(a, table["max_pressure_MPa"], "r-", label="peak pressure (MPa)")
+    ax2b = ax2.twinx()
+    ax2b.plot(a, table["contact_width_mm"], "b--", label="contact width (mm)")
+    ax2.set(xlabel="abduction alpha (deg)", ylabel="peak contact pressure (MPa)")
+    ax2b.set_ylabel("contact width (mm)")
+    for axis in (ax, ax2):
+        axis.grid(alpha=0.3)
+    if title:
+        fig.suptitle(title)
+    _save(fig, path)

@@ -22,7 +22,8 @@ from .parameters import ShoulderParameters
 from .results import RIM_ANGLE_DEG, columns_for
 
 MODELS = ("algebraic", "bs", "ac")
-SWEEP_FILES = ("sweep.csv", "sweep.json", "summary.txt", "forces.png", "contact_angle.png", "fields.pvd")
+SWEEP_FILES = ("sweep.csv", "sweep.json", "summary.txt", "forces.png", "contact_angle.png", "translation.png",
+               "fields.pvd")
 
 
 def sweep_angles(start: float, stop: float, step: float) -> np.ndarray:
@@ -176,6 +177,10 @@ def write_sweep(out_dir, model: str, table: dict, meta: dict, figures: bool = Tr
     if figures and table:
         plot_forces(table, out / "forces.png", title=f"{model} model")
         plot_contact_angle(table, out / "contact_angle.png", title=f"{model} model")
+        if model == "ac":
+            from .plotting import plot_translation
+
+            plot_translation(table, out / "translation.png", title="articular contact")
     meta = dict(meta, timings_s=dict(meta["timings_s"], write=time.perf_counter() - t0))
     write_json(out / "sweep.json", meta)
     return out

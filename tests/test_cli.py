@@ -27,7 +27,7 @@ def test_sweep_writes_table_json_figures(tmp_path, capsys):
     code, stdout, _ = run(["sweep", "--model", "algebraic", "--from", "1", "--to", "180",
                            "--step", "1", "--out", str(out)], capsys)
     assert code == 0 and "peak F_GH" in stdout
-    assert sorted(p.name for p in out.iterdir()) == sorted(set(SWEEP_FILES) - {"fields.pvd"})
+    assert sorted(p.name for p in out.iterdir()) == sorted(set(SWEEP_FILES) - {"fields.pvd", "translation.png"})
     header = (out / "sweep.csv").read_text().splitlines()[0].split(",")
     assert header == columns_for("algebraic") == BASE_COLUMNS
     table = read_table(out / "sweep.csv")
@@ -172,3 +172,13 @@ def test_fe_sweep_writes_fields_and_the_fe_columns(tmp_path, capsys):
     assert m.point_data["contact_pressure_MPa"].max() == pytest.approx(t["max_pressure_MPa"][0], rel=1e-9)
     assert "von_mises_MPa" in m.cell_data and "hydrostatic_MPa" in m.cell_data
     assert (out / "fields.pvd").read_text().count("<DataSet") == 4
+
+
+def test_reverse_sweep_through_the_cli(tmp_path, capsys):
+    up, down = tmp_path / "up", tmp_path / "down"
+    base = ["sweep", "--model", "bs", "--from", "40", "--to", "80", "--step", "20", "--no-figures"]
+    assert run(base + ["--out", str(up)], capsys)[0] == 0
+    assert run(base + ["--reverse", "--out", str(down)], capsys)[0] == 0
+    a, b = read_table(up / "sweep.csv"), read_table(down / "sweep.csv")
+    assert list(b["alpha_deg"]) == [80.0, 60.0, 40.0]
+    assert np.allclose(a["F_MD_N"], b["F_MD_N"][::-1], rtol=2e-5)
