@@ -15,6 +15,7 @@ import numpy as np
 from . import __version__
 from .config import load_parameters, save_parameters
 from .errors import InputError, SolverError
+from .fe_parameters import FEParameters
 from .parameters import MUSCLES, REFERENCE_MUSCLE, ShoulderParameters
 
 EXIT_OK, EXIT_INPUT, EXIT_SOLVER = 0, 2, 3
@@ -280,7 +281,7 @@ def _cmd_config(args) -> int:
     path = Path(args.out)
     if path.exists() and not args.force:
         raise InputError("--out", f"{path} exists; pass --force to overwrite it")
-    save_parameters(params, path)
+    save_parameters(params, path, _fe_parameters(args) or FEParameters())
     print(f"parameters written to {path}")
     return EXIT_OK
 

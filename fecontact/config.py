@@ -118,10 +118,14 @@ def load_parameters(path, base: ShoulderParameters | None = None) -> ShoulderPar
         raise InputError(f"{path}: {err.field}", err.problem) from None
 
 
-def save_parameters(params: ShoulderParameters, path) -> None:
-    """Write every parameter to a TOML file (atomically)."""
+def save_parameters(params: ShoulderParameters, path, fe: FEParameters | None = None) -> None:
+    """Write every parameter (and, given ``fe``, the ``[fe]`` table) to a TOML file
+    (atomically)."""
     path = Path(path)
+    data = parameters_to_mapping(params)
+    if fe is not None:
+        data["fe"] = dataclasses.asdict(fe)
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "wb") as fh:
-        tomli_w.dump(parameters_to_mapping(params), fh)
+        tomli_w.dump(data, fh)
     os.replace(tmp, path)

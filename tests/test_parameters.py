@@ -96,3 +96,16 @@ def test_mapping_must_be_a_table():
     with pytest.raises(InputError, match="muscles"):
         parameters_from_mapping({"muscles": 3})
     assert set(ShoulderParameters().muscles) == set(MUSCLES)
+
+
+def test_fe_table_round_trip(tmp_path):
+    from fecontact.config import load_fe_parameters
+    from fecontact.fe_parameters import FEParameters
+
+    fe = FEParameters(mesh_size_mm=0.35, thickness_mm=10.0)
+    path = tmp_path / "p.toml"
+    save_parameters(ShoulderParameters(), path, fe)
+    assert load_fe_parameters(path) == fe and load_parameters(path) == ShoulderParameters()
+    path.write_text("[fe]\nnewton_max_iter = 0\n")
+    with pytest.raises(InputError, match="fe.newton_max_iter"):
+        load_fe_parameters(path)

@@ -194,7 +194,7 @@ class ShoulderFE:
                        else path_length(rotate(start, a), end, radius, sense) for a in turns)
         spare = shortest - length - (self.fe.captor_length_mm if name == "MD" else 0.0)
         if spare < 2.0:
-            raise InputError(f"{name.lower()}_overhang_mm", f"{overhang:g} mm leaves the {name} chain "
+            raise InputError(f"fe.{name.lower()}_overhang_mm", f"{overhang:g} mm leaves the {name} chain "
                              f"{spare:.3g} mm from its end during abduction; allowed: at most "
                              f"{max(overhang + spare - 2.0, 0.0):.3g} mm")
         return wrapped_path(start, end, radius, sense, length, element)
