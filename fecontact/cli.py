@@ -156,6 +156,8 @@ def build_parser() -> argparse.ArgumentParser:
     r3.add_argument("--movement", default="slow", metavar="NAME|FILE", help="slow, rotation, fast, invivo or a file")
     r3.add_argument("--hand-mass", type=float, default=0.0, metavar="KG", help="handheld mass at 0.64 m")
     r3.add_argument("--step", type=float, default=0.01, metavar="S", help="time step of the paper's movements (s)")
+    r3.add_argument("--config", metavar="FILE.toml", help="its [s4] table overrides seed 000 Table 1 "
+                    "(scalars of Shoulder3DParameters and [s4.muscles.NAME] tables)")
     r3.add_argument("--out", required=True, metavar="DIR", help="output folder")
     r3.add_argument("--force", action="store_true", help="overwrite results already in DIR")
     return parser
@@ -170,8 +172,11 @@ def _cmd_recruit3d(args) -> int:
     from .plotting import plot_recruit3d
     from .studies.recruit3d_run import run_motion
 
+    from .config import load_3d_parameters
+
+    base = load_3d_parameters(args.config) if args.config else Shoulder3DParameters()
     try:
-        p = Shoulder3DParameters(hand_mass_kg=args.hand_mass)
+        p = base.replace(hand_mass_kg=args.hand_mass) if args.hand_mass else base
     except InputError as err:
         raise InputError("--hand-mass", err.problem) from None
     if not (args.step > 0):

@@ -17,47 +17,66 @@ import tomli_w
 
 from .errors import InputError
 from .fe_parameters import FEParameters
-from .parameters import MUSCLES, Muscle2D, ShoulderParameters
+from .parameters import MUSCLES, ShoulderParameters
 
 _SCALARS = [f.name for f in dataclasses.fields(ShoulderParameters) if f.name != "muscles"]
-_MUSCLE_FIELDS = [f.name for f in dataclasses.fields(Muscle2D)]
 
 
-def parameters_from_mapping(data: dict, base: ShoulderParameters | None = None) -> ShoulderParameters:
-    """Apply a mapping (as read from TOML) on top of ``base`` (default: Table A1)."""
-    base = base or ShoulderParameters()
+SECTIONS = ("fe", "s4")
+"""Tables of a config file read by their own loaders: [fe] finite-element settings,
+[s4] the 3D model of seed 000 (its own scalars and [s4.muscles.NAME] tables)."""
+
+
+def parameters_from_mapping(data: dict, base=None, where: str = ""):
+    """Apply a mapping (as read from TOML) on top of ``base`` (default: Table A1), field by
+    field; works for any parameter dataclass with a ``muscles`` table."""
+    base = base if base is not None else ShoulderParameters()
     if not isinstance(data, dict):
-        raise InputError("config", "expected a table of parameters")
+        raise InputError(where or "config", "expected a table of parameters")
+    scalars = [f.name for f in dataclasses.fields(base) if f.name != "muscles"]
     changes = {}
     for key, value in data.items():
-        if key == "fe":
-            continue                                   # read by load_fe_parameters
+        if key in SECTIONS and not where:
+            continue                                   # read by their own loaders
         if key == "muscles":
-            changes["muscles"] = _muscles_from_mapping(value, base.muscles)
-        elif key in _SCALARS:
+            changes["muscles"] = _muscles_from_mapping(value, base.muscles, where)
+        elif key in scalars:
             changes[key] = value
         else:
-            raise InputError(key, f"unknown parameter; allowed: muscles, fe, {', '.join(_SCALARS)}")
+            raise InputError(f"{where}{key}", f"unknown parameter; allowed: muscles, {', '.join(scalars)}")
     return dataclasses.replace(base, **changes)
 
 
-def _muscles_from_mapping(data, base: dict[str, Muscle2D]) -> dict[str, Muscle2D]:
+def _muscles_from_mapping(data, base: dict, where: str = "") -> dict:
     if not isinstance(data, dict):
-        raise InputError("muscles", f"expected tables [muscles.NAME] with NAME in {', '.join(MUSCLES)}")
+        raise InputError(f"{where}muscles", f"expected tables [muscles.NAME] with NAME in {', '.join(MUSCLES)}")
+    allowed = [f.name for f in dataclasses.fields(next(iter(base.values())))]
     muscles = dict(base)
     for name, fields in data.items():
         if name not in MUSCLES:
-            raise InputError(f"muscles.{name}", f"unknown muscle; allowed: {', '.join(MUSCLES)}")
+            raise InputError(f"{where}muscles.{name}", f"unknown muscle; allowed: {', '.join(MUSCLES)}")
         if not isinstance(fields, dict):
-            raise InputError(f"muscles.{name}", f"expected a table with keys {', '.join(_MUSCLE_FIELDS)}")
+            raise InputError(f"{where}muscles.{name}", f"expected a table with keys {', '.join(allowed)}")
         for key in fields:
-            if key not in _MUSCLE_FIELDS:
-                raise InputError(f"muscles.{name}.{key}", f"unknown field; allowed: {', '.join(_MUSCLE_FIELDS)}")
+            if key not in allowed:
+                raise InputError(f"{where}muscles.{name}.{key}", f"unknown field; allowed: {', '.join(allowed)}")
         fields = dict(fields)
         if fields.get("wrap_radius_mm") == "none":
             fields["wrap_radius_mm"] = None
         muscles[name] = dataclasses.replace(base[name], **fields)
     return muscles
+
+
+def load_3d_parameters(path):
+    """The [s4] table of a config file on top of seed 000's Table 1."""
+    from .parameters3d import Shoulder3DParameters
+
+    data = read_toml(path)
+    try:
+        return parameters_from_mapping(data.get("s4", {}), Shoulder3DParameters(), where="s4.")
+    except InputError as err:
+        field = err.field if err.field.startswith("s4.") else f"s4.{err.field}"
+        raise InputError(f"{path}: {field}", err.problem) from None
 
 
 def fe_parameters_from_mapping(data) -> FEParameters:

@@ -118,3 +118,19 @@ def test_reads_opensim_mot(tmp_path):
     m = read_motion(path)
     assert np.allclose(m.q[:, 1], -np.radians(2.0 * np.arange(10)))    # elevation -> theta < 0
     assert np.allclose(m.qdot[:, 1], -np.radians(100.0))
+
+
+def test_3d_parameters_from_toml(tmp_path):
+    from fecontact.config import load_3d_parameters
+    from fecontact.errors import InputError
+
+    path = tmp_path / "c.toml"
+    path.write_text("[s4]\narm_weight_N = 40.0\n[s4.muscles.SS]\npcsa_cm2 = 6.0\n")
+    p = load_3d_parameters(path)
+    assert p.arm_weight_N == 40.0 and p.muscles["SS"].pcsa_cm2 == 6.0 and p.fmax[3] == pytest.approx(240.0)
+    path.write_text("[s4.muscles.SC]\ninsertion_mm = [5.0, 10.0, 5.0]\n")
+    with pytest.raises(InputError, match="s4.muscles.SC.insertion_mm.*inside the wrap sphere"):
+        load_3d_parameters(path)
+    path.write_text("[s4]\nweight = 3\n")
+    with pytest.raises(InputError, match="s4.weight: unknown parameter"):
+        load_3d_parameters(path)
