@@ -50,6 +50,12 @@ def _muscle_list(text: str) -> list[str]:
     return names
 
 
+def _add_output(p: argparse.ArgumentParser, required: bool = True, default=None,
+                help_text: str = "output folder", metavar: str = "DIR") -> None:
+    p.add_argument("--out", required=required, default=default, metavar=metavar, help=help_text)
+    p.add_argument("--force", action="store_true", help="overwrite results already there")
+
+
 def _add_parameter_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", metavar="FILE.toml",
                    help="parameters overriding seed 001 Table A1 (see `fecontact config`)")
@@ -107,8 +113,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--reverse", action="store_true", help="walk the same angles downwards, from TO to "
                     "FROM (finite-element models: the path is marched backwards; rows in that order)")
     _add_parameter_options(sw)
-    sw.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    sw.add_argument("--force", action="store_true", help="overwrite results already in DIR")
+    _add_output(sw)
     sw.add_argument("--no-figures", action="store_true", help="write the table and metadata only")
     sw.add_argument("--fields", action="store_true", help="finite-element models: also write ParaView "
                     "files (OUT/fields.pvd, OUT/fields/*.vtu: deformed cartilage with displacement, "
@@ -117,25 +122,22 @@ def build_parser() -> argparse.ArgumentParser:
     cf = sub.add_parser("config", help="write the parameters (defaults or FILE plus options) as TOML",
                         description="Write every parameter as a TOML file to start a config from.")
     _add_parameter_options(cf)
-    cf.add_argument("--out", required=True, metavar="FILE.toml", help="file to write")
-    cf.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    _add_output(cf, help_text="file to write", metavar="FILE.toml")
     va = sub.add_parser("validate", help="BS finite-element model against the algebraic model",
                         description="Run the ball-socket finite-element model (BS) and the "
                         "algebraic model over 0 to 180 degrees (unloaded, 2, 5, 10 kg, SS+SC+IS "
                         "deficient) and refine the cable chains; write OUT/validate.csv, "
                         "validate.md, validate.json and figures, and print the largest relative "
                         "differences (3 to 180 degrees).")
-    va.add_argument("--out", default="validation-results", metavar="DIR", help="output folder")
     va.add_argument("--step", type=float, default=1.0, metavar="DEG", help="angle step (default 1)")
-    va.add_argument("--force", action="store_true", help="overwrite results already in DIR")
+    _add_output(va, required=False, default="validation-results")
     ve = sub.add_parser("verify", help="verify the finite-element kernel against analytical solutions",
                         description="Run the kernel's verification cases (homogeneous deformations, "
                         "patch test and Jacobians, Cook's membrane at nu = 0.4999, Hertz contact, "
                         "the head pressed into the cartilage layer on three meshes, a cable over a "
                         "pulley, Newton convergence); print a table and write OUT/verify.json. "
                         "Exit 0 only if every check passes.")
-    ve.add_argument("--out", default=None, metavar="DIR", help="folder for verify.json (default: none)")
-    ve.add_argument("--force", action="store_true", help="overwrite verify.json in DIR")
+    _add_output(ve, required=False, help_text="folder for verify.json (default: none)")
     st = sub.add_parser("study", help="articular-contact studies: rotator cuff deficiency, handheld load",
                         description="deficiency: healthy, SS, SS+IS and SS+SC+IS deficient shoulders "
                         "(translation, contact angle); load: handheld mass 0 to 10 kg (maximal "
@@ -145,8 +147,7 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--to", dest="stop", type=float, default=170.0, metavar="DEG", help="last angle (default 170)")
     st.add_argument("--step", type=float, default=10.0, metavar="DEG", help="angle step (default 10)")
     st.add_argument("--config", metavar="FILE.toml", help="parameters (see `fecontact config`)")
-    st.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    st.add_argument("--force", action="store_true", help="overwrite results already in DIR")
+    _add_output(st)
     r3 = sub.add_parser("recruit3d", help="3D recruitment (seed 000): pseudo-inverse and null-space QP",
                         description="Drive the 3D rigid shoulder of seed 000 through a movement (slow, "
                         "rotation, fast, invivo, or a .mot/.csv file with plane_elv, shoulder_elv, "
@@ -158,8 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
     r3.add_argument("--step", type=float, default=0.01, metavar="S", help="time step of the paper's movements (s)")
     r3.add_argument("--config", metavar="FILE.toml", help="its [s4] table overrides seed 000 Table 1 "
                     "(scalars of Shoulder3DParameters and [s4.muscles.NAME] tables)")
-    r3.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    r3.add_argument("--force", action="store_true", help="overwrite results already in DIR")
+    _add_output(r3)
     return parser
 
 

@@ -23,3 +23,11 @@ def test_handheld_example_numbers(tmp_path):
                          text=True, check=True).stdout.splitlines()
     ten = [float(v) for v in out[-1].split()]
     assert ten[0] == 10.0 and abs(ten[1] - 1160) < 12 and abs(ten[2] - 3800) < 40
+
+
+def test_fe_example_numbers(tmp_path):
+    script = next(p for p in EXAMPLES if p.name == "bs_vs_algebraic.py")
+    out = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
+                         text=True, check=True).stdout.splitlines()[1:]
+    diffs = [float(v) for line in out for v in (line.split()[3], line.split()[6])]
+    assert len(diffs) == 12 and max(diffs) < 1e-4                 # BS within 0.01 % of S1
