@@ -85,3 +85,19 @@ def test_massive_tear_migrates_up_until_the_md_circle_meets_the_md_origin():
     c = model.md_chain.contact
     near = np.linalg.norm(st.x[c.pts] - np.array(p.muscles["MD"].origin_mm), axis=1) < 1.0
     assert np.linalg.norm(c.forces(st)[near].sum(axis=0)) > 1.0        # and carries load there
+
+
+def test_contact_width_of_a_hertzian_profile():
+    from fecontact.fe.assembly import DofMap
+    from fecontact.fe.points import PointSet
+    from fecontact.fe_parameters import FEParameters
+    from fecontact.models.cartilage import CartilageLayer
+
+    fe = FEParameters()
+    dm, ps = DofMap(), PointSet()
+    centre = ps.add_fixed((0.0, 0.0))
+    layer = CartilageLayer.default(fe).attach(dm, ps, centre, fe)
+    s = layer.arc_position
+    for mid, half in ((15.0, 6.3), (12.2, 8.55), (20.0, 4.1)):
+        p = 2.0 * np.sqrt(np.clip(1 - ((s - mid) / half) ** 2, 0.0, None))
+        assert layer.contact_width(p) == pytest.approx(2 * half, abs=0.15 * fe.mesh_size_mm)

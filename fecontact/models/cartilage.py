@@ -69,10 +69,33 @@ class CartilageLayer:
         """Nodal contact pressure (MPa) in angular order (superior rim first)."""
         return st.u[self.contact.mult] / (self.tributary * self.thickness_mm)
 
+    def contact_width(self, p) -> float:
+        """Arc length between the two edges of the loaded zone. Near an edge the pressure
+        falls like a square root (Hertz), so p^2 is extrapolated linearly from the last two
+        loaded nodes to zero, the edge kept between the last loaded and first unloaded node."""
+        on = np.nonzero(p > 0)[0]
+        if on.size == 0:
+            return 0.0
+        s, q = self.arc_position, p**2
+
+        def edge(last, inner, outer):
+            if outer is None:
+                return s[last]
+            if inner is None or q[inner] <= q[last]:
+                return 0.5 * (s[last] + s[outer])
+            x = s[last] + q[last] * (s[last] - s[inner]) / (q[inner] - q[last])
+            return float(np.clip(x, min(s[last], s[outer]), max(s[last], s[outer])))
+
+        a, b = on[0], on[-1]
+        n = len(p)
+        lo = edge(a, a + 1 if a + 1 <= b else None, a - 1 if a > 0 else None)
+        hi = edge(b, b - 1 if b - 1 >= a else None, b + 1 if b + 1 < n else None)
+        return float(hi - lo)
+
     def contact_outputs(self, st) -> dict:
         p = self.pressures(st)
         on = p > 0
-        return {"max_pressure_MPa": float(p.max()), "contact_width_mm": float(self.tributary[on].sum()),
+        return {"max_pressure_MPa": float(p.max()), "contact_width_mm": self.contact_width(p),
                 "rim_contact": int(on[0] or on[-1]) * (1 if on[0] else -1),
                 "pressure_profile": p}
 
