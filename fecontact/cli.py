@@ -90,9 +90,10 @@ def _parameters(args) -> ShoulderParameters:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="fecontact", description=(
-        "Glenohumeral biomechanics: 2D shoulder abduction with the algebraic ball-socket "
-        "model of Terrier et al. 2008 (finite-element models to follow). Units: mm, N, "
-        "MPa, s; angles in degrees."))
+        "Glenohumeral biomechanics (Terrier et al. 2008 and 2010): 2D shoulder abduction with "
+        "the algebraic ball-socket model, the finite-element ball-socket model and the "
+        "finite-element articular-contact model (deformable cartilage: humeral translation, "
+        "contact pressure); the 3D recruitment model. Units: mm, N, MPa, s; angles in degrees."))
     parser.add_argument("--version", action="version", version=f"fecontact {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
