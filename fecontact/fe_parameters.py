@@ -53,7 +53,7 @@ class FEParameters:
     rim_angle_deg: float = 33.0
     newton_atol_N: float = 1.0e-7
     newton_max_iter: int = 15
-    min_increment_deg: float = 0.05
+    min_increment_deg: float = 0.25
 
     def __post_init__(self):
         pos = dict(low=0.0, low_open=True)

@@ -218,7 +218,7 @@ def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Cal
     return MarchResult(steps, True, "all targets converged")
 
 
-def _solve_with_fallback(system, guess, step, fallback, options, anchor_updates: int = 8):
+def _solve_with_fallback(system, guess, step, fallback, options, anchor_updates: int = 4):
     """Solve with the stabilised step ``fallback(u_anchor)`` anchored at ``guess``, re-anchor
     at each solution so that the springs' pull fades (a proximal-point iteration), then
     polish with the plain step; where the plain step fails (slack cables) keep the last
