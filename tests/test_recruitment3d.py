@@ -134,3 +134,13 @@ def test_3d_parameters_from_toml(tmp_path):
     path.write_text("[s4]\nweight = 3\n")
     with pytest.raises(InputError, match="s4.weight: unknown parameter"):
         load_3d_parameters(path)
+
+
+def test_glenoid_frame():
+    from fecontact.models.recruitment3d import glenoid_frame
+
+    s, a, n = glenoid_frame(P3, 0.0)
+    assert np.allclose(np.array([s, a, n]) @ np.array([s, a, n]).T, np.eye(3), atol=1e-14)
+    assert n[0] > 0.99 and n[2] < 0 and n[1] < 0          # faces lateral, 5 deg inferior, 5 posterior
+    assert np.degrees(np.arcsin(-n[2])) == pytest.approx(5.0, abs=0.05)   # composed with the 5 deg posterior tilt
+    assert s[2] > 0.99 and a[1] > 0.99                    # superior and anterior axes

@@ -58,12 +58,8 @@ def glenoid_frame(p: Shoulder3DParameters, theta) -> np.ndarray:
     tilt = Rotation.from_euler("YZ", [np.radians(p.glenoid_inferior_deg), -np.radians(p.glenoid_posterior_deg)])
     base = tilt.as_matrix()
     S = scapula_rotation(theta, p.rhythm)
-    n = S @ base @ np.array([1.0, 0.0, 0.0])
-    s = S @ base @ np.array([0.0, 0.0, 1.0])
-    a = np.cross(n, s)                                  # (anterior when n = x, s = z: a = -y?)
-    if a @ (S @ base @ np.array([0.0, 1.0, 0.0])) < 0:
-        a = -a
-    return np.array([s, a, n])
+    axes = S @ base                                     # columns: tilted x (normal), y, z
+    return np.array([axes[:, 2], axes[:, 1], axes[:, 0]])
 
 
 @dataclass
