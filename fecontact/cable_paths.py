@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .geometry import tangent_angle, unit
+from .geometry import unit, wrap_arc
 
 
 def wrapped_path(start, end, radius: float, sense: int, length: float, element: float,
@@ -17,9 +17,7 @@ def wrapped_path(start, end, radius: float, sense: int, length: float, element: 
     the tangent points are nodes. Returns (n, 2) including ``start``."""
     c = np.asarray(centre, dtype=float)
     p, q = np.asarray(start, float) - c, np.asarray(end, float) - c
-    t_p = float(tangent_angle(p, radius, sense))
-    t_q = float(tangent_angle(q, radius, -sense))
-    arc = sense * float(np.angle(np.exp(1j * (t_p - t_q))))
+    t_p, t_q, arc = (float(v) for v in wrap_arc(p, q, radius, sense))
     pieces = []
     if arc > 0.0:
         tp = radius * np.array([np.cos(t_p), np.sin(t_p)])
@@ -54,9 +52,7 @@ def path_length(start, end, radius: float, sense: int, centre=(0.0, 0.0)) -> flo
     """Length of the shortest wrapped path from start to end."""
     c = np.asarray(centre, dtype=float)
     p, q = np.asarray(start, float) - c, np.asarray(end, float) - c
-    t_p = float(tangent_angle(p, radius, sense))
-    t_q = float(tangent_angle(q, radius, -sense))
-    arc = sense * float(np.angle(np.exp(1j * (t_p - t_q))))
+    t_p, t_q, arc = (float(v) for v in wrap_arc(p, q, radius, sense))
     if arc <= 0.0:
         return float(np.linalg.norm(q - p))
     return float(np.sqrt(p @ p - radius**2) + radius * arc + np.sqrt(q @ q - radius**2))

@@ -56,6 +56,14 @@ def tangent_angle(p, radius, sense):
     return polar_angle(p) - sense * np.arccos(radius / d)
 
 
+def wrap_arc(start, end, radius, sense):
+    """Tangent-point angles of a cable from ``start`` to ``end`` (relative to the circle
+    centre) wrapping ``sense``-wise, and its wrapped arc angle (<= 0: it runs straight)."""
+    t_s = tangent_angle(start, radius, sense)
+    t_e = tangent_angle(end, radius, -sense)
+    return t_s, t_e, sense * wrap_to_pi(t_s - t_e)
+
+
 def circle_wrap(origin, insertion, radius, sense=1, centre=(0.0, 0.0)):
     """Frictionless cable from ``origin`` to ``insertion`` over a circle.
 
@@ -75,9 +83,7 @@ def circle_wrap(origin, insertion, radius, sense=1, centre=(0.0, 0.0)):
     o = np.asarray(origin, dtype=float) - c
     i = np.asarray(insertion, dtype=float) - c
     o, i = np.broadcast_arrays(o, i)
-    t_o = tangent_angle(o, radius, sense)
-    t_i = tangent_angle(i, radius, -sense)
-    arc = sense * wrap_to_pi(t_o - t_i)
+    t_o, _, arc = wrap_arc(o, i, radius, sense)
     wrapped = arc > 0.0
     tangent_point = radius * np.stack([np.cos(t_o), np.sin(t_o)], axis=-1)
     point = np.where(wrapped[..., None], tangent_point, i)

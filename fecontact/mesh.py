@@ -159,6 +159,15 @@ def load_mesh(path, boundaries=BOUNDARIES) -> MeshQuad:
     return check_mesh(mesh, str(path), boundaries)
 
 
+def tributary_lengths(x) -> np.ndarray:
+    """Half the lengths of the two segments beside each node of an ordered polyline (n, 2)."""
+    seg = np.linalg.norm(np.diff(np.asarray(x, dtype=float), axis=0), axis=1)
+    out = np.zeros(len(seg) + 1)
+    out[:-1] += seg / 2
+    out[1:] += seg / 2
+    return out
+
+
 def node_set(mesh: MeshQuad, boundary: str) -> np.ndarray:
     """Nodes of a tagged boundary, sorted."""
     return np.unique(mesh.facets[:, mesh.boundaries[boundary]])

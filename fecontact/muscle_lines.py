@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import circle_wrap, cross, rotate, tangent_angle, unit, wrap_to_pi
+from .geometry import circle_wrap, cross, rotate, unit, wrap_arc, wrap_to_pi
 from .parameters import MUSCLES, ShoulderParameters
 
 
@@ -54,8 +54,8 @@ def wrap_switch_angle(params: ShoulderParameters, name: str) -> float | None:
     m = params.muscles[name]
     if m.wrap_radius_mm is None:
         return None
-    t_o = tangent_angle(np.asarray(m.origin_mm), m.wrap_radius_mm, m.wrap_sense)
-    t_i = tangent_angle(np.asarray(m.insertion_mm), m.wrap_radius_mm, -m.wrap_sense)
+    t_o, t_i, _ = wrap_arc(np.asarray(m.origin_mm), np.asarray(m.insertion_mm), m.wrap_radius_mm,
+                           m.wrap_sense)
     # the insertion-side tangent point turns with the humerus, so the arc closes once
     # the humerus has turned by the initial arc (negative for sense -1)
     return float(np.degrees(wrap_to_pi(t_o - t_i)))

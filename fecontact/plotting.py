@@ -16,6 +16,12 @@ import numpy as np  # noqa: E402
 from .results import RIM_ANGLE_DEG  # noqa: E402
 
 
+def shade_rims(ax, label: str | None = None) -> None:
+    """Grey the contact angles beyond the glenoid rims (|beta| > 33 deg)."""
+    ax.axhspan(RIM_ANGLE_DEG, 90, color="0.85", label=label)
+    ax.axhspan(-90, -RIM_ANGLE_DEG, color="0.85")
+
+
 def _save(fig, path) -> None:
     path = Path(path)
     tmp = path.with_name(path.stem + ".tmp" + path.suffix)
@@ -46,8 +52,7 @@ def plot_contact_angle(table: dict, path, title: str = "") -> None:
     """Contact angle against abduction, beyond the +-33 degree rims shaded."""
     fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
     a = table["alpha_deg"]
-    ax.axhspan(RIM_ANGLE_DEG, 90, color="0.85", label="beyond the rims (edge loading)")
-    ax.axhspan(-90, -RIM_ANGLE_DEG, color="0.85")
+    shade_rims(ax, "beyond the rims (edge loading)")
     ax.plot(a, table["contact_angle_deg"], color="k")
     ax.set(xlabel="abduction alpha (deg)", ylabel="contact angle beta (deg, + superior)",
            xlim=(a.min(), a.max()), ylim=(-90, 90))
@@ -71,8 +76,7 @@ def plot_validation(results: dict, path) -> None:
     axes[0].legend(fontsize=7, ncol=2)
     axes[1].plot(a, c["algebraic"]["contact_angle_deg"], "k-", label="algebraic")
     axes[1].plot(a[::4], c["bs"]["contact_angle_deg"][::4], "ro", ms=3, label="BS")
-    axes[1].axhspan(RIM_ANGLE_DEG, 90, color="0.85")
-    axes[1].axhspan(-90, -RIM_ANGLE_DEG, color="0.85")
+    shade_rims(axes[1])
     axes[1].set(xlabel="abduction alpha (deg)", ylabel="contact angle (deg)", ylim=(-60, 45))
     axes[1].legend(fontsize=8)
     for name, r in results.items():
@@ -109,8 +113,7 @@ def plot_study(results: dict, path, title: str) -> None:
         ax2.plot(t["alpha_deg"], t["contact_angle_deg"], "o-", ms=3, label=name)
     ax.axhline(0, color="k", lw=0.5)
     ax.set(xlabel="abduction alpha (deg)", ylabel="head translation (mm, + superior)")
-    ax2.axhspan(RIM_ANGLE_DEG, 90, color="0.85")
-    ax2.axhspan(-90, -RIM_ANGLE_DEG, color="0.85")
+    shade_rims(ax2)
     ax2.set(xlabel="abduction alpha (deg)", ylabel="contact angle (deg)", ylim=(-45, 45))
     for a in (ax, ax2):
         a.grid(alpha=0.3)
@@ -147,8 +150,7 @@ def plot_fig2(tables: dict, path) -> None:
         ax.plot(t["alpha_deg"][::every], 100 * t["F_GH_BW"][::every], fmt, ms=ms, label=name)
         ax2.plot(t["alpha_deg"][::every], t["contact_angle_deg"][::every], fmt, ms=ms, label=name)
     ax.set(xlabel="abduction alpha (deg)", ylabel="F_GH (%BW)")
-    ax2.axhspan(RIM_ANGLE_DEG, 90, color="0.85", label="subluxation zones")
-    ax2.axhspan(-90, -RIM_ANGLE_DEG, color="0.85")
+    shade_rims(ax2, "subluxation zones")
     ax2.set(xlabel="abduction alpha (deg)", ylabel="contact angle (deg, + superior)", ylim=(-60, 45))
     for a in (ax, ax2):
         a.grid(alpha=0.3)

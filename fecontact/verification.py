@@ -20,7 +20,7 @@ from .fe.points import PointSet
 from .fe.solver import MarchOptions, NewtonOptions, march, newton
 from .fe.truss import Truss
 from .materials import NeoHookean
-from .mesh import cartilage_mesh, node_set
+from .mesh import cartilage_mesh, node_set, tributary_lengths
 
 
 def record(case, quantity, value, reference, tolerance, absolute=False):
@@ -248,12 +248,8 @@ def nodal_pressures(ind: Indentation, u) -> tuple[np.ndarray, np.ndarray]:
     x = ind.cont.mesh.p[:, ind.surface].T
     order = np.argsort(np.arctan2(x[:, 1], x[:, 0]) if np.ptp(x[:, 1]) > np.ptp(x[:, 0]) else x[:, 0])
     xs = x[order]
-    seg = np.linalg.norm(np.diff(xs, axis=0), axis=1)
-    trib = np.zeros(len(xs))
-    trib[:-1] += seg / 2
-    trib[1:] += seg / 2
     lam = u[ind.contact.mult][order]
-    return xs, lam / (trib * ind.thickness)
+    return xs, lam / (tributary_lengths(xs) * ind.thickness)
 
 
 # -- case 4: Hertz ----------------------------------------------------------------------

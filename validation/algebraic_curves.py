@@ -18,6 +18,7 @@ import numpy as np  # noqa: E402
 from fecontact import ShoulderParameters, solve_algebraic  # noqa: E402
 from fecontact.io import write_table  # noqa: E402
 from fecontact.muscle_lines import wrap_switch_angle  # noqa: E402
+from fecontact.plotting import shade_rims  # noqa: E402
 from fecontact.results import BASE_COLUMNS, RIM_ANGLE_DEG  # noqa: E402
 
 MASSES = (0.0, 2.0, 5.0, 10.0)
@@ -68,8 +69,7 @@ def main(out: Path) -> str:
     axes[1].axhline(4000, ls=":", c="k")
     axes[1].annotate("paper: ~4000 N at 10 kg", (5, 4030), fontsize=8)
     axes[1].plot([80], [0.8 * 750], "k*", ms=10, label="paper: ~80 %BW near 80 deg")
-    axes[2].axhspan(RIM_ANGLE_DEG, 90, color="0.85")
-    axes[2].axhspan(-90, -RIM_ANGLE_DEG, color="0.85")
+    shade_rims(axes[2])
     axes[2].plot([120], [0.0], "k*", ms=10, label="paper: resultant crosses the axis at 120")
     axes[2].set_ylim(-60, 40)
     for ax, label in zip(axes, ("F_MD (N)", "F_GH (N)", "contact angle (deg)")):

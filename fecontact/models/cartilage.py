@@ -13,7 +13,7 @@ import numpy as np
 from ..fe.contact import CircleContact
 from ..fe.continuum import HyperelasticContinuum
 from ..materials import NeoHookean
-from ..mesh import LayerGeometry, cartilage_mesh, check_mesh, node_set
+from ..mesh import LayerGeometry, cartilage_mesh, check_mesh, node_set, tributary_lengths
 
 
 @dataclass
@@ -52,10 +52,8 @@ class CartilageLayer:
         self.fixed_dofs = self.cont.node_dofs(node_set(self.mesh, "bone")).ravel()
         self.components = [self.cont, self.contact]
         x = self.mesh.p[:, self.surface].T
+        self.tributary = tributary_lengths(x)
         seg = np.linalg.norm(np.diff(x, axis=0), axis=1)
-        self.tributary = np.zeros(len(x))
-        self.tributary[:-1] += seg / 2
-        self.tributary[1:] += seg / 2
         self.arc_position = np.concatenate([[0.0], np.cumsum(seg)])          # from the superior rim
         return self
 
