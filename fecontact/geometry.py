@@ -85,7 +85,7 @@ def circle_wrap(origin, insertion, radius, sense=1, centre=(0.0, 0.0)):
     o, i = np.broadcast_arrays(o, i)
     t_o, _, arc = wrap_arc(o, i, radius, sense)
     wrapped = arc > 0.0
-    tangent_point = radius * np.stack([np.cos(t_o), np.sin(t_o)], axis=-1)
+    tangent_point = np.asarray(radius, dtype=float)[..., None] * np.stack([np.cos(t_o), np.sin(t_o)], axis=-1)
     point = np.where(wrapped[..., None], tangent_point, i)
     direction = unit(o - point)
     return wrapped, point + c, direction, np.where(wrapped, arc, 0.0)

@@ -9,6 +9,9 @@ diag(I_t + m l^2, I_t + m l^2, I_l) in the body frame (long axis body z), centre
 moment balance about the joint centre, dH/dt = M_muscles + M_weight (the reaction passes
 through the centre); tests check it against Lagrange's equations with the paper's T (Eq. 2)
 and V (Eq. 3), and J^T against the paper's projection P (Eq. 6).
+
+Every function broadcasts over leading axes: q, qdot, qddot of shape (..., 3), so a whole
+motion is evaluated at once.
 """
 
 from __future__ import annotations
@@ -18,35 +21,41 @@ from scipy.spatial.transform import Rotation
 
 from .parameters3d import Shoulder3DParameters
 
-EZ, EY = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
+DOWN = np.array([0.0, 0.0, -1.0])
 
 
 def rotation(q) -> np.ndarray:
     """R(q) for q = (phi, theta, psi) in radians, (..., 3) -> (..., 3, 3)."""
-    return Rotation.from_euler("ZYZ", np.atleast_2d(q)).as_matrix().reshape(np.shape(q)[:-1] + (3, 3))
+    q = np.asarray(q, dtype=float)
+    return Rotation.from_euler("ZYZ", q.reshape(-1, 3)).as_matrix().reshape(q.shape[:-1] + (3, 3))
 
 
 def jacobian(q) -> np.ndarray:
-    """World angular-velocity Jacobian J(q), (3, 3): omega = J qdot."""
-    phi, theta, _ = q
-    rz = Rotation.from_euler("Z", phi).as_matrix()
-    ry = Rotation.from_euler("Y", theta).as_matrix()
-    return np.column_stack([EZ, rz @ EY, rz @ ry @ EZ])
+    """World angular-velocity Jacobian J(q), (..., 3, 3): omega = J qdot."""
+    q = np.asarray(q, dtype=float)
+    phi, theta = q[..., 0], q[..., 1]
+    cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
+    z, o = np.zeros_like(phi), np.ones_like(phi)
+    cols = [np.stack([z, z, o], -1), np.stack([-sf, cf, z], -1), np.stack([cf * st, sf * st, ct], -1)]
+    return np.stack(cols, axis=-1)
 
 
-def jacobian_rate(q, qdot, h: float = 1e-6) -> np.ndarray:
-    """dJ/dt = sum_k dJ/dq_k qdot_k (central differences in q)."""
-    out = np.zeros((3, 3))
-    for k in range(3):
-        dq = np.zeros(3)
-        dq[k] = h
-        out += (jacobian(q + dq) - jacobian(q - dq)) / (2 * h) * qdot[k]
-    return out
+def jacobian_rate(q, qdot) -> np.ndarray:
+    """dJ/dt (..., 3, 3), differentiated in closed form."""
+    q, qdot = np.asarray(q, dtype=float), np.asarray(qdot, dtype=float)
+    phi, theta = q[..., 0], q[..., 1]
+    a, b = qdot[..., 0], qdot[..., 1]
+    cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
+    z = np.zeros_like(phi)
+    cols = [np.stack([z, z, z], -1), np.stack([-a * cf, -a * sf, z], -1),
+            np.stack([-a * sf * st + b * cf * ct, a * cf * st + b * sf * ct, -b * st], -1)]
+    return np.stack(cols, axis=-1)
 
 
 def scapula_rotation(theta, rhythm: float) -> np.ndarray:
     """The scapula turns about Y by the scapulothoracic share theta / (1 + rhythm)."""
-    return Rotation.from_euler("Y", theta / (1.0 + rhythm)).as_matrix()
+    theta = np.asarray(theta, dtype=float)
+    return Rotation.from_euler("Y", theta.reshape(-1, 1) / (1.0 + rhythm)).as_matrix().reshape(theta.shape + (3, 3))
 
 
 def inertia_joint(p: Shoulder3DParameters) -> np.ndarray:
@@ -56,32 +65,36 @@ def inertia_joint(p: Shoulder3DParameters) -> np.ndarray:
     return np.diag([it, it, p.inertia_long])
 
 
+def _mv(A, v):
+    return np.einsum("...ij,...j->...i", A, v)
+
+
+def angular_motion(q, qdot, qddot):
+    """(omega, omega_dot) in the world frame, (..., 3) each."""
+    J = jacobian(q)
+    return _mv(J, qdot), _mv(J, qddot) + _mv(jacobian_rate(q, qdot), qdot)
+
+
 def weight_moment(p: Shoulder3DParameters, R) -> np.ndarray:
     """Moment (N m, world) of the arm and hand weights about the joint centre."""
-    down = np.array([0.0, 0.0, -1.0])
-    axis = R @ np.array([0.0, 0.0, -1.0])
-    return np.cross(p.arm_com_m * axis, p.arm_weight_N * down) + np.cross(
-        p.hand_distance_m * axis, p.hand_mass_kg * p.gravity_m_s2 * down)
+    axis = _mv(R, DOWN)
+    lever = p.arm_com_m * p.arm_weight_N + p.hand_distance_m * p.hand_mass_kg * p.gravity_m_s2
+    return lever * np.cross(axis, DOWN)
 
 
 def generalized_force(p: Shoulder3DParameters, q, qdot, qddot) -> np.ndarray:
-    """Q (N m) the muscles must supply along the Euler coordinates."""
+    """Q (N m, (..., 3)) the muscles must supply along the Euler coordinates."""
     R = rotation(q)
-    J = jacobian(q)
-    w = J @ qdot
-    wdot = J @ qddot + jacobian_rate(q, qdot) @ qdot
-    I_world = R @ inertia_joint(p) @ R.T
-    dH = I_world @ wdot + np.cross(w, I_world @ w)
-    return J.T @ (dH - weight_moment(p, R))
+    w, wdot = angular_motion(q, qdot, qddot)
+    I_world = R @ inertia_joint(p) @ np.swapaxes(R, -1, -2)
+    dH = _mv(I_world, wdot) + np.cross(w, _mv(I_world, w))
+    return _mv(np.swapaxes(jacobian(q), -1, -2), dH - weight_moment(p, R))
 
 
-def com_acceleration(p: Shoulder3DParameters, q, qdot, qddot, distance_m) -> np.ndarray:
-    """Acceleration (m/s^2, world) of the point at ``distance_m`` on the humeral axis."""
-    R = rotation(q)
-    J = jacobian(q)
-    w = J @ qdot
-    wdot = J @ qddot + jacobian_rate(q, qdot) @ qdot
-    c = R @ np.array([0.0, 0.0, -distance_m])
+def point_acceleration(q, qdot, qddot, distance_m) -> np.ndarray:
+    """Acceleration (m/s^2, world, (..., 3)) of the point at ``distance_m`` on the humeral axis."""
+    w, wdot = angular_motion(q, qdot, qddot)
+    c = distance_m * _mv(rotation(q), DOWN)
     return np.cross(wdot, c) + np.cross(w, np.cross(w, c))
 
 

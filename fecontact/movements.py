@@ -36,7 +36,7 @@ def paper_movement(name: str, step: float = 0.01, up_to_deg: float = 150.0) -> M
     """Eq. 19/20 movements from rest up to ``up_to_deg`` of elevation (the paper performs
     0 to 150 degrees: 7.3 s of the slow movement)."""
     if name == "invivo":
-        return _minimum_jerk(step)
+        return minimum_jerk(step)
     T = {"slow": 20.0, "rotation": 20.0, "fast": 2.0}.get(name)
     if T is None:
         raise InputError("--movement", f"{name!r} is not one of slow, rotation, fast, invivo, or a .mot/.csv file")
@@ -52,7 +52,7 @@ def paper_movement(name: str, step: float = 0.01, up_to_deg: float = 150.0) -> M
                   np.column_stack([z, thdd, psdd]))
 
 
-def _minimum_jerk(step: float, up: float = 3.0, top_deg: float = 150.0) -> Motion:
+def minimum_jerk(step: float, up: float = 3.0, top_deg: float = 150.0) -> Motion:
     t = np.arange(0.0, 2 * up + 1e-12, step)
     tau = np.where(t <= up, t / up, (2 * up - t) / up)
     sgn = np.where(t <= up, 1.0, -1.0)

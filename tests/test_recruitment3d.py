@@ -144,3 +144,32 @@ def test_glenoid_frame():
     assert n[0] > 0.99 and n[2] < 0 and n[1] < 0          # faces lateral, 5 deg inferior, 5 posterior
     assert np.degrees(np.arcsin(-n[2])) == pytest.approx(5.0, abs=0.05)   # composed with the 5 deg posterior tilt
     assert s[2] > 0.99 and a[1] > 0.99                    # superior and anterior axes
+
+
+def test_conjunct_rotation_beyond_125_degrees_is_reported_as_geometrically_infeasible():
+    # quasi-static pose of Eq. 20 at 128 degrees: the six muscles' moment arms about the
+    # plane-of-elevation and axial-rotation coordinates all lie in one half-plane (their
+    # largest angular gap exceeds 180 degrees), so no F >= 0 cancels both
+    q = np.radians([0.0, -128.3, -32.1])
+    _, W = moment_arms(P3, q)
+    ang = np.sort(np.arctan2(W[2], W[0]))
+    gaps = np.diff(np.concatenate([ang, ang[:1] + 2 * np.pi]))
+    assert np.degrees(gaps.max()) > 180.0
+    fr = recruit(P3, q, np.zeros(3), np.zeros(3))
+    assert "no non-negative combination" in fr.status and np.all(np.isnan(fr.forces))
+    # below the limit the same movement is feasible and the gap is under 180 degrees
+    q = np.radians([0.0, -110.0, -27.5])
+    _, W = moment_arms(P3, q)
+    ang = np.sort(np.arctan2(W[2], W[0]))
+    assert np.degrees(np.diff(np.concatenate([ang, ang[:1] + 2 * np.pi])).max()) < 180.0
+    assert recruit(P3, q, np.zeros(3), np.zeros(3)).status == "ok"
+
+
+def test_vectorised_motion_equals_frame_by_frame():
+    motion = paper_movement("rotation", step=0.25)
+    t, _ = run_motion(P3, motion)
+    for k in range(0, len(motion.t), 5):
+        fr = recruit(P3, motion.q[k], motion.qdot[k], motion.qddot[k])
+        if fr.status == "ok":
+            assert np.allclose(fr.forces, [t[f"F_{m}_N"][k] for m in ("MD", "AD", "PD", "SS", "SC", "IS")], atol=1e-9)
+            assert np.allclose(fr.reaction, [t["R_x_N"][k], t["R_y_N"][k], t["R_z_N"][k]], atol=1e-9)

@@ -3,12 +3,15 @@ spherical wrapping, W = J^T B, pseudo-inverse W+ = E^-1 W^T (W E^-1 W^T)^-1 with
 E = diag(1/PCSA^2), then the null-space QP for 0 <= F <= Fmax (Eq. 12-17), and the joint
 reaction from Eq. 18.
 
-At theta = 0 (gimbal lock) the inverse in Eq. 9 is the Moore-Penrose one.
+The geometry and dynamics of a whole motion are evaluated at once (``arm_state``); only
+the 3 x 6 recruitment is solved frame by frame. At theta = 0 (gimbal lock) the inverse in
+Eq. 9 is the Moore-Penrose one.
 
 Note on Eq. 12-14: h = F0^T E N vanishes identically (W+ Q is E-orthogonal to the null
 space of W), so the QP is min mu^T N^T E N mu under the bounds, and the factor 1/2 printed
-in Eq. 13 does not change its solution. The QP is solved by Clarabel through qpsolvers; a
-direct QP (min F^T E F, W F = Q, bounds) cross-checks it.
+in Eq. 13 does not change its solution. The null-space QP is solved by DAQP (a dual
+active-set solver for small dense QPs) through qpsolvers; ``direct_qp`` cross-checks it
+with a different solver (Clarabel, interior point) on the direct problem.
 """
 
 from __future__ import annotations
@@ -19,47 +22,75 @@ from dataclasses import dataclass
 import numpy as np
 import qpsolvers
 import scipy.sparse as sp
-from scipy.linalg import null_space
-from scipy.spatial.transform import Rotation
+from scipy.optimize import linprog
 
-from ..kinematics3d import com_acceleration, generalized_force, jacobian, rotation, scapula_rotation
+from ..kinematics3d import generalized_force, jacobian, point_acceleration, rotation, scapula_rotation
 from ..parameters import MUSCLES
 from ..parameters3d import Shoulder3DParameters
 from ..wrapping3d import sphere_wrap
 
-QP_SOLVER = "clarabel"
+QP_SOLVER = "daqp"
+CHECK_SOLVER = "clarabel"
 
 
-def muscle_geometry(p: Shoulder3DParameters, q):
-    """Per muscle: application point (m), unit direction, wrapped flag; world frame."""
-    R = rotation(q)
-    S = scapula_rotation(q[1], p.rhythm)
-    pts, dirs, wrapped = [], [], []
-    for name in MUSCLES:
-        m = p.muscles[name]
-        w, x, d = sphere_wrap(S @ np.asarray(m.origin_mm), R @ np.asarray(m.insertion_mm), m.wrap_radius_mm)
-        pts.append(x / 1000.0)
-        dirs.append(d)
-        wrapped.append(w)
-    return np.array(pts), np.array(dirs), np.array(wrapped)
+@dataclass
+class ArmState:
+    """Everything the recruitment needs at each of n frames (arrays lead with n).
 
+    The reaction on the humerus is ``rest_reaction - directions^T F``: linear in the muscle
+    forces F (Eq. 18)."""
 
-def moment_arms(p: Shoulder3DParameters, q):
-    """B (3x6, m: world moment per newton of each muscle) and W = J^T B (3x6)."""
-    pts, dirs, _ = muscle_geometry(p, q)
-    B = np.cross(pts, dirs).T
-    return B, jacobian(q).T @ B
+    Q: np.ndarray              # (n, 3) N m
+    W: np.ndarray              # (n, 3, 6) m
+    points: np.ndarray         # (n, 6, 3) m, where each muscle pulls the humerus (world)
+    directions: np.ndarray     # (n, 6, 3) unit, towards the origin side
+    wrapped: np.ndarray        # (n, 6) bool
+    rest_reaction: np.ndarray  # (n, 3) N, m a - m g of arm and hand
+    glenoid: np.ndarray        # (n, 3, 3) rows: superior, anterior, outward normal
 
 
 def glenoid_frame(p: Shoulder3DParameters, theta) -> np.ndarray:
     """Rows: superior-inferior axis s, anterior-posterior axis a, and the outward normal n of
-    the glenoid face (from the glenoid towards the head), in the world frame. The face points
-    laterally (+X), inclined inferiorly and posteriorly, and turns with the scapula."""
+    the glenoid face (from the glenoid towards the head), in the world frame, (..., 3, 3).
+    The face points laterally (+X), inclined inferiorly and posteriorly, and turns with the
+    scapula."""
+    from scipy.spatial.transform import Rotation
+
     tilt = Rotation.from_euler("YZ", [np.radians(p.glenoid_inferior_deg), -np.radians(p.glenoid_posterior_deg)])
-    base = tilt.as_matrix()
-    S = scapula_rotation(theta, p.rhythm)
-    axes = S @ base                                     # columns: tilted x (normal), y, z
-    return np.array([axes[:, 2], axes[:, 1], axes[:, 0]])
+    axes = scapula_rotation(theta, p.rhythm) @ tilt.as_matrix()    # columns: tilted x (normal), y, z
+    return np.stack([axes[..., :, 2], axes[..., :, 1], axes[..., :, 0]], axis=-2)
+
+
+def arm_state(p: Shoulder3DParameters, q, qdot, qddot) -> ArmState:
+    q, qdot, qddot = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (q, qdot, qddot))
+    R = rotation(q)
+    S = scapula_rotation(q[:, 1], p.rhythm)
+    origins = np.array([p.muscles[m].origin_mm for m in MUSCLES])          # (6, 3)
+    insertions = np.array([p.muscles[m].insertion_mm for m in MUSCLES])
+    radii = np.array([p.muscles[m].wrap_radius_mm for m in MUSCLES])
+    o = np.einsum("nij,mj->nmi", S, origins)
+    i = np.einsum("nij,mj->nmi", R, insertions)
+    wrapped, x, d = sphere_wrap(o, i, radii)
+    pts = x / 1000.0
+    B = np.swapaxes(np.cross(pts, d), -1, -2)                              # (n, 3, 6)
+    W = np.swapaxes(jacobian(q), -1, -2) @ B
+    g = np.array([0.0, 0.0, -p.gravity_m_s2])
+    rest = (p.arm_mass_kg * point_acceleration(q, qdot, qddot, p.arm_com_m)
+            + p.hand_mass_kg * point_acceleration(q, qdot, qddot, p.hand_distance_m)
+            - (p.arm_mass_kg + p.hand_mass_kg) * g)
+    return ArmState(generalized_force(p, q, qdot, qddot), W, pts, d, wrapped, rest, glenoid_frame(p, q[:, 1]))
+
+
+def moment_arms(p: Shoulder3DParameters, q):
+    """B (3x6, m: world moment per newton of each muscle) and W = J^T B (3x6) at one pose."""
+    s = arm_state(p, q, np.zeros(3), np.zeros(3))
+    return np.swapaxes(np.cross(s.points[0], s.directions[0]), 0, 1), s.W[0]
+
+
+def muscle_geometry(p: Shoulder3DParameters, q):
+    """Per muscle at one pose: application point (m), unit direction, wrapped flag."""
+    s = arm_state(p, q, np.zeros(3), np.zeros(3))
+    return s.points[0], s.directions[0], s.wrapped[0]
 
 
 @dataclass
@@ -70,53 +101,60 @@ class Frame:
     reaction: np.ndarray        # N, world: the force of the glenoid on the humerus
     Q: np.ndarray               # N m
     W: np.ndarray
+    bounded: bool = False       # the pseudo-inverse solution left the bounds: the QP ran
 
 
-def recruit(p: Shoulder3DParameters, q, qdot, qddot) -> Frame:
-    t0 = time.perf_counter()
-    Q = generalized_force(p, q, qdot, qddot)
-    B, W = moment_arms(p, q)
-    E = np.diag(1.0 / p.pcsa**2)
-    Einv = np.diag(p.pcsa**2)
+def null_space_recruitment(W, Q, pcsa, fmax) -> tuple[np.ndarray, str, bool]:
+    """Eq. 9-17 for one frame: (forces, status, whether the bounded QP was needed)."""
+    Einv = np.diag(pcsa**2)
     # at theta = 0 the Z-Y-Z angles are in gimbal lock (phi and psi turn about the same
     # axis): W loses a rank and Q_phi = Q_psi; the Moore-Penrose inverse keeps Eq. 9 valid
     Wplus = Einv @ W.T @ np.linalg.pinv(W @ Einv @ W.T, rcond=1e-10)
     f0 = Wplus @ Q
-    N = null_space(W, rcond=1e-10)
-    fmax = p.fmax
-    status = "ok"
     if np.all(f0 >= 0) and np.all(f0 <= fmax):
-        forces = f0
-    else:
-        H = N.T @ E @ N
-        h = N.T @ E @ f0                                  # zero up to round-off
-        A = np.vstack([N, -N])
-        b = np.concatenate([fmax - f0, f0])
-        mu = qpsolvers.solve_qp(sp.csc_matrix(H), h, sp.csc_matrix(A), b, solver=QP_SOLVER)
-        if mu is None:
-            forces, status = np.full(6, np.nan), "infeasible: no force distribution within 0 <= F <= Fmax balances the arm"
-        else:
-            forces = f0 + N @ mu
-    reaction = np.full(3, np.nan)
-    if status == "ok":
-        reaction = joint_reaction(p, q, qdot, qddot, forces)
-    return Frame(forces, status, time.perf_counter() - t0, reaction, Q, W)
+        return f0, "ok", False
+    _, s, vt = np.linalg.svd(W)
+    N = vt[int((s > 1e-10 * s[0]).sum()):].T
+    H = N.T @ (N / pcsa[:, None] ** 2)
+    A = np.vstack([N, -N])
+    b = np.concatenate([fmax - f0, f0])
+    mu = qpsolvers.solve_qp(H, np.zeros(N.shape[1]), A, b, solver=QP_SOLVER)
+    if mu is None or np.any(A @ mu > b + 1e-9 * fmax.max()):
+        return np.full(len(pcsa), np.nan), infeasibility(W, Q, fmax), True
+    return f0 + N @ mu, "ok", True
+
+
+def infeasibility(W, Q, fmax) -> str:
+    """Why no force distribution exists: the lines of action themselves (no F >= 0 gives
+    W F = Q) or the strength (it would need more than Fmax)."""
+    free = linprog(np.zeros(W.shape[1]), A_eq=W, b_eq=Q, bounds=(0, None), method="highs")
+    if free.status == 2:
+        return ("infeasible: no non-negative combination of the muscles balances the arm "
+                "(the lines of action cannot produce the required moment)")
+    return "infeasible: balancing the arm needs more than Fmax in some muscle"
+
+
+def recruit_state(p: Shoulder3DParameters, s: ArmState, k: int) -> Frame:
+    t0 = time.perf_counter()
+    forces, status, bounded = null_space_recruitment(s.W[k], s.Q[k], p.pcsa, p.fmax)
+    reaction = s.rest_reaction[k] - forces @ s.directions[k] if status == "ok" else np.full(3, np.nan)
+    return Frame(forces, status, time.perf_counter() - t0, reaction, s.Q[k], s.W[k], bounded)
+
+
+def recruit(p: Shoulder3DParameters, q, qdot, qddot) -> Frame:
+    """One frame, from the pose, velocities and accelerations."""
+    return recruit_state(p, arm_state(p, q, qdot, qddot), 0)
 
 
 def direct_qp(p: Shoulder3DParameters, q, qdot, qddot):
     """min F^T E F subject to W F = Q and 0 <= F <= Fmax, solved directly (cross-check)."""
-    Q = generalized_force(p, q, qdot, qddot)
-    _, W = moment_arms(p, q)
+    s = arm_state(p, q, qdot, qddot)
     E = np.diag(1.0 / p.pcsa**2)
-    return qpsolvers.solve_qp(sp.csc_matrix(2 * E), np.zeros(6), A=sp.csc_matrix(W), b=Q, lb=np.zeros(6),
-                              ub=p.fmax, solver=QP_SOLVER)
+    return qpsolvers.solve_qp(sp.csc_matrix(2 * E), np.zeros(6), A=sp.csc_matrix(s.W[0]), b=s.Q[0],
+                              lb=np.zeros(6), ub=p.fmax, solver=CHECK_SOLVER)
 
 
 def joint_reaction(p: Shoulder3DParameters, q, qdot, qddot, forces) -> np.ndarray:
     """Eq. 18: R = m a - sum F_i - m g (arm and hand), the force on the humerus at the joint."""
-    _, dirs, _ = muscle_geometry(p, q)
-    g = np.array([0.0, 0.0, -p.gravity_m_s2])
-    m_arm, m_hand = p.arm_mass_kg, p.hand_mass_kg
-    a_arm = com_acceleration(p, q, qdot, qddot, p.arm_com_m)
-    a_hand = com_acceleration(p, q, qdot, qddot, p.hand_distance_m)
-    return m_arm * a_arm + m_hand * a_hand - (forces[:, None] * dirs).sum(axis=0) - (m_arm + m_hand) * g
+    s = arm_state(p, q, qdot, qddot)
+    return s.rest_reaction[0] - np.asarray(forces) @ s.directions[0]

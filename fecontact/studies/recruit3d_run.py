@@ -8,36 +8,47 @@ import time
 
 import numpy as np
 
-from ..models.recruitment3d import glenoid_frame, recruit
+from ..models.recruitment3d import arm_state, recruit_state
 from ..movements import Motion
 from ..parameters import MUSCLES
 from ..parameters3d import Shoulder3DParameters
 
 
+def glenoid_components(reaction, glenoid):
+    """(compression, superior, anterior) of the reaction on the humerus, (..., 3) each: the
+    compression is along the inward normal (towards the glenoid); the direction on the
+    glenoid plane of the force the humerus applies to the glenoid is (-sup, -ant) / comp."""
+    comp = -np.einsum("...i,...i->...", reaction, glenoid[..., 2, :])
+    return comp, np.einsum("...i,...i->...", reaction, glenoid[..., 0, :]), np.einsum(
+        "...i,...i->...", reaction, glenoid[..., 1, :])
+
+
+def reaction_columns(reaction, glenoid, body_weight_N) -> dict:
+    comp, sup, ant = glenoid_components(reaction, glenoid)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(comp > 0, np.hypot(sup, ant) / comp, np.inf)
+        return {"R_x_N": reaction[:, 0], "R_y_N": reaction[:, 1], "R_z_N": reaction[:, 2],
+                "R_N": np.linalg.norm(reaction, axis=1), "R_BW": np.linalg.norm(reaction, axis=1) / body_weight_N,
+                "R_compression_N": comp, "R_superior_N": sup, "R_anterior_N": ant,
+                "glenoid_si": sup / comp, "glenoid_ap": ant / comp, "stability_ratio": ratio}
+
+
 def run_motion(p: Shoulder3DParameters, motion: Motion) -> tuple[dict, dict]:
-    cols = {k: [] for k in (["time_s", "phi_deg", "theta_deg", "psi_deg", "Q_phi_Nm", "Q_theta_Nm", "Q_psi_Nm"]
-                            + [f"F_{m}_N" for m in MUSCLES] + [f"F_{m}_pct_Fmax" for m in MUSCLES]
-                            + ["R_x_N", "R_y_N", "R_z_N", "R_N", "R_BW", "R_compression_N",
-                               "R_superior_N", "R_anterior_N", "glenoid_si", "glenoid_ap",
-                               "stability_ratio", "status_ok", "solve_ms"])}
-    infeasible = []
     t0 = time.perf_counter()
-    for k in range(len(motion.t)):
-        q, qd, qdd = motion.q[k], motion.qdot[k], motion.qddot[k]
-        fr = recruit(p, q, qd, qdd)
-        g = glenoid_frame(p, q[1])
-        R = fr.reaction
-        comp, sup, ant = R @ g[2], R @ g[0], R @ g[1]
-        vals = ([motion.t[k]] + list(np.degrees(q)) + list(fr.Q) + list(fr.forces)
-                + list(100 * fr.forces / p.fmax) + list(R) + [np.linalg.norm(R), np.linalg.norm(R) / p.body_weight_N,
-                                                            comp, sup, ant, -sup / comp, -ant / comp,
-                                                            np.hypot(sup, ant) / comp if comp > 0 else np.inf,
-                                                            float(fr.status == "ok"), 1e3 * fr.solve_s])
-        for key, v in zip(cols, vals):
-            cols[key].append(v)
-        if fr.status != "ok":
-            infeasible.append((float(motion.t[k]), fr.status))
-    table = {k: np.array(v, dtype=float) for k, v in cols.items()}
+    s = arm_state(p, motion.q, motion.qdot, motion.qddot)
+    frames = [recruit_state(p, s, k) for k in range(len(motion.t))]
+    forces = np.array([f.forces for f in frames])
+    reaction = np.array([f.reaction for f in frames])
+    table = {"time_s": motion.t}
+    table.update({f"{a}_deg": np.degrees(motion.q[:, k]) for k, a in enumerate(("phi", "theta", "psi"))})
+    table.update({f"Q_{a}_Nm": s.Q[:, k] for k, a in enumerate(("phi", "theta", "psi"))})
+    table.update({f"F_{m}_N": forces[:, j] for j, m in enumerate(MUSCLES)})
+    table.update({f"F_{m}_pct_Fmax": 100 * forces[:, j] / p.fmax[j] for j, m in enumerate(MUSCLES)})
+    table.update(reaction_columns(reaction, s.glenoid, p.body_weight_N))
+    table["status_ok"] = np.array([float(f.status == "ok") for f in frames])
+    table["bounded_qp"] = np.array([float(f.bounded) for f in frames])
+    table["solve_ms"] = np.array([1e3 * f.solve_s for f in frames])
+    infeasible = [(float(motion.t[k]), f.status) for k, f in enumerate(frames) if f.status != "ok"]
     meta = {"motion": motion.name, "frames": len(motion.t), "infeasible_frames": infeasible,
             "wall_s": time.perf_counter() - t0}
     return table, meta
