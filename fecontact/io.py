@@ -47,6 +47,8 @@ def _atomic_write_text(path: Path, text: str) -> None:
 
 
 def _format(value) -> str:
+    if isinstance(value, (str, np.str_)):
+        return str(value)
     if isinstance(value, (bool, np.bool_)):
         return "1" if value else "0"
     if isinstance(value, (int, np.integer)):

@@ -52,10 +52,10 @@ def jacobian_rate(q, qdot) -> np.ndarray:
     return np.stack(cols, axis=-1)
 
 
-def scapula_rotation(theta, rhythm: float) -> np.ndarray:
-    """The scapula turns about Y by the scapulothoracic share theta / (1 + rhythm)."""
-    theta = np.asarray(theta, dtype=float)
-    return Rotation.from_euler("Y", theta.reshape(-1, 1) / (1.0 + rhythm)).as_matrix().reshape(theta.shape + (3, 3))
+def scapula_rotation(angle) -> np.ndarray:
+    """The scapula's rotation matrices for turns ``angle`` (rad, (...,)) about Y."""
+    angle = np.asarray(angle, dtype=float)
+    return Rotation.from_euler("Y", angle.reshape(-1, 1)).as_matrix().reshape(angle.shape + (3, 3))
 
 
 def inertia_joint(p: Shoulder3DParameters) -> np.ndarray:

@@ -25,6 +25,7 @@ class Motion:
     q: np.ndarray          # (n, 3) rad: phi, theta, psi
     qdot: np.ndarray
     qddot: np.ndarray
+    scapula: np.ndarray | None = None   # (n,) rad about Y, when measured (else the rhythm)
 
 
 def _cosine(t, T, amp):

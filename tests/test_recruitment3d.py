@@ -173,3 +173,22 @@ def test_vectorised_motion_equals_frame_by_frame():
         if fr.status == "ok":
             assert np.allclose(fr.forces, [t[f"F_{m}_N"][k] for m in ("MD", "AD", "PD", "SS", "SC", "IS")], atol=1e-9)
             assert np.allclose(fr.reaction, [t["R_x_N"][k], t["R_y_N"][k], t["R_z_N"][k]], atol=1e-9)
+
+
+def test_reaction_compresses_the_glenoid_and_its_direction_matches_the_stability_frame_problem():
+    from fecontact.models.recruitment3d import arm_state
+    from fecontact.models.stability_recruitment import FrameProblem, solve_frame
+    from fecontact.stability import Stability
+
+    t, _ = run_motion(P3, paper_movement("slow", step=0.1))
+    assert np.all(t["R_compression_N"][1:] > 0)
+    k = int(np.argmin(np.abs(-t["theta_deg"] - 60)))
+    q = np.radians([t["phi_deg"][k], t["theta_deg"][k], t["psi_deg"][k]])
+    m = paper_movement("slow", step=0.1)
+    s = arm_state(P3, m.q[k], m.qdot[k], m.qddot[k])
+    prob = FrameProblem.from_reaction(s.W[0], s.Q[0], P3.fmax, s.rest_reaction[0], s.directions[0], s.glenoid[0])
+    fr = solve_frame(prob, Stability("none", reserve_weight=None))
+    assert np.allclose(q, m.q[k])
+    assert fr.compression == pytest.approx(t["R_compression_N"][k], rel=1e-6)
+    assert np.allclose(fr.shear / fr.compression, [t["glenoid_si"][k], t["glenoid_ap"][k]], atol=1e-6)
+    assert np.allclose(fr.forces, [t[f"F_{n}_N"][k] for n in ("MD", "AD", "PD", "SS", "SC", "IS")], atol=1e-4)

@@ -19,9 +19,9 @@ from ..muscle_lines import muscle_lines
 from ..parameters import MUSCLES, ShoulderParameters
 from ..parameters3d import Shoulder3DParameters
 from ..results import gh_columns
-from ..stability import PERIMETERS, Stability, inside
+from ..stability import Stability
 from .algebraic import check_angles
-from .stability_recruitment import FrameProblem, solve_frame
+from .stability_recruitment import FrameProblem, frame_columns, solve_frame
 
 GLENOID_2D = np.array([[0.0, 1.0], [1.0, 0.0]])      # rows: superior axis, outward normal
 
@@ -62,26 +62,3 @@ def recruit_2d(params: ShoulderParameters, alpha_deg, stability: Stability, stre
     table.update(gh_columns(f_gh, params.body_weight_N))
     table.update(frame_columns(frames, forces))
     return table, frames
-
-
-def frame_columns(frames, forces) -> dict:
-    """The recruitment outputs every model reports: success, reserves, rotator-cuff share,
-    r_sc, direction on the glenoid plane, whether it lies inside each published perimeter
-    (scale 1), solve time."""
-    comp = np.array([f.compression for f in frames])
-    shear = np.array([f.shear for f in frames])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        direction = shear / comp[:, None]
-        cuff = forces[:, [MUSCLES.index(m) for m in ("SS", "SC", "IS")]].sum(1) / forces.sum(1)
-    out = {"success": np.array([float(f.success) for f in frames]),
-           "reserve_Nm": np.array([np.linalg.norm(f.reserves) for f in frames]),
-           "rotator_cuff_share": cuff,
-           "r_sc": np.array([f.r_sc for f in frames]),
-           "direction_si": direction[:, 0]}
-    if shear.shape[1] > 1:
-        out["direction_ap"] = direction[:, 1]
-    for name in PERIMETERS:
-        out[f"inside_{name}"] = np.where(np.isnan(comp), np.nan,
-                                         inside(name, np.nan_to_num(shear), np.nan_to_num(comp), Stability())).astype(float)
-    out["solve_ms"] = np.array([1e3 * f.solve_s for f in frames])
-    return out

@@ -49,7 +49,12 @@ class ArmState:
     glenoid: np.ndarray        # (n, 3, 3) rows: superior, anterior, outward normal
 
 
-def glenoid_frame(p: Shoulder3DParameters, theta) -> np.ndarray:
+def scapula_angle(p: Shoulder3DParameters, theta, scapula=None) -> np.ndarray:
+    """The scapula's rotation about Y (rad): measured if given, else theta / (1 + rhythm)."""
+    return np.asarray(theta, dtype=float) / (1.0 + p.rhythm) if scapula is None else np.asarray(scapula, dtype=float)
+
+
+def glenoid_frame(p: Shoulder3DParameters, theta, scapula=None) -> np.ndarray:
     """Rows: superior-inferior axis s, anterior-posterior axis a, and the outward normal n of
     the glenoid face (from the glenoid towards the head), in the world frame, (..., 3, 3).
     The face points laterally (+X), inclined inferiorly and posteriorly, and turns with the
@@ -57,14 +62,18 @@ def glenoid_frame(p: Shoulder3DParameters, theta) -> np.ndarray:
     from scipy.spatial.transform import Rotation
 
     tilt = Rotation.from_euler("YZ", [np.radians(p.glenoid_inferior_deg), -np.radians(p.glenoid_posterior_deg)])
-    axes = scapula_rotation(theta, p.rhythm) @ tilt.as_matrix()    # columns: tilted x (normal), y, z
+    axes = scapula_rotation(scapula_angle(p, theta, scapula)) @ tilt.as_matrix()    # columns: tilted x (normal), y, z
     return np.stack([axes[..., :, 2], axes[..., :, 1], axes[..., :, 0]], axis=-2)
 
 
-def arm_state(p: Shoulder3DParameters, q, qdot, qddot) -> ArmState:
+def arm_state(p: Shoulder3DParameters, q, qdot, qddot, scapula=None) -> ArmState:
+    """The frames' geometry and dynamics; ``scapula``: measured scapular rotations about Y
+    (rad, one per frame), else the rhythm. The scapula's own motion is not in the dynamics
+    (seed 000 moves only the origins with it)."""
     q, qdot, qddot = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (q, qdot, qddot))
     R = rotation(q)
-    S = scapula_rotation(q[:, 1], p.rhythm)
+    sc = scapula_angle(p, q[:, 1], scapula)
+    S = scapula_rotation(sc)
     origins = np.array([p.muscles[m].origin_mm for m in MUSCLES])          # (6, 3)
     insertions = np.array([p.muscles[m].insertion_mm for m in MUSCLES])
     radii = np.array([p.muscles[m].wrap_radius_mm for m in MUSCLES])
@@ -78,7 +87,7 @@ def arm_state(p: Shoulder3DParameters, q, qdot, qddot) -> ArmState:
     rest = (p.arm_mass_kg * point_acceleration(q, qdot, qddot, p.arm_com_m)
             + p.hand_mass_kg * point_acceleration(q, qdot, qddot, p.hand_distance_m)
             - (p.arm_mass_kg + p.hand_mass_kg) * g)
-    return ArmState(generalized_force(p, q, qdot, qddot), W, pts, d, wrapped, rest, glenoid_frame(p, q[:, 1]))
+    return ArmState(generalized_force(p, q, qdot, qddot), W, pts, d, wrapped, rest, glenoid_frame(p, q[:, 1], sc))
 
 
 def moment_arms(p: Shoulder3DParameters, q):

@@ -30,8 +30,11 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import minimize, minimize_scalar
 
-from ..stability import Stability, curve_tan2, direction_angle_deg, polynomial_limit
+from ..parameters import MUSCLES
+from ..stability import PERIMETERS, Stability, curve_tan2, direction_angle_deg, inside, polynomial_limit
 
+R_SC_MAX = 20.0
+"""Upper end of the penalty scan: beyond it u r^2 outweighs any muscle cost (<= 6 + reserves)."""
 CONVEX_PATH = ("none", "point", "circle", "ellipse", "polynomial2d", "planar", "conditional")
 
 
@@ -187,7 +190,7 @@ def solve_convex(prob: FrameProblem, s: Stability, two_d: bool = False) -> tuple
         x0, status, it0 = _cone_program(prob, s, "none")
         if x0 is None:
             return None, status, it0
-        r0 = _ratio(prob, x0)
+        r0 = min(_ratio(prob, x0), R_SC_MAX)       # c <= 0 (a distracted joint) gives inf
         lim = s.circle_limit * s.scale
         if name == "planar":
             x, _, it = _penalty_scan(prob, s, 0.0, max(r0, 1e-6))
@@ -294,28 +297,43 @@ def _nonlinear_problem(prob: FrameProblem, s: Stability, branch: str):
     return fun, jac, cons
 
 
+def _scaled(fun, jac, cons, S, cscale):
+    """The problem in x = S y (activations instead of newtons), constraints divided by
+    their natural sizes: SLSQP is sensitive to scaling."""
+    out = []
+    for c, k in zip(cons, cscale):
+        out.append({"type": c["type"], "fun": (lambda y, c=c, k=k: c["fun"](S * y) / k),
+                    "jac": (lambda y, c=c, k=k: c["jac"](S * y) * S[None, :] / k)})
+    return (lambda y: fun(S * y)), (lambda y: jac(S * y) * S), out
+
+
 def solve_nonlinear(prob: FrameProblem, s: Stability, starts) -> tuple[np.ndarray | None, str, int]:
     """Best SLSQP solution over the given starting points (feasible ones only)."""
     _, nres = _cost(prob, s)
-    bounds = [(0.0, f) for f in prob.fmax] + [(None, None)] * nres
+    S = np.concatenate([prob.fmax, np.ones(nres)])
+    lo = np.concatenate([np.zeros(prob.m), np.full(nres, -np.inf)])
+    hi = np.concatenate([np.ones(prob.m), np.full(nres, np.inf)])
+    bounds = [(0.0, 1.0)] * prob.m + [(None, None)] * nres
+    fsum = float(prob.fmax.sum())
     branches = ["circle", "conditional-penalty"] if s.name == "conditional" else [s.name]
     best, best_val, msg, iters = None, np.inf, "no start converged", 0
     for branch in branches:
         fun, jac, cons = _nonlinear_problem(prob, s, branch)
+        # sizes: equilibrium in N m, compression in N, quadratic constraints in N^2
+        cscale = [max(1.0, np.abs(prob.Q).max()), fsum] + [fsum if branch == "point" else fsum**2] * (len(cons) - 2)
+        f_s, j_s, c_s = _scaled(fun, jac, cons, S, cscale)
         for x0 in starts:
             if x0 is None:
                 continue
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                r = minimize(fun, np.clip(x0, [b[0] if b[0] is not None else -np.inf for b in bounds],
-                                          [b[1] if b[1] is not None else np.inf for b in bounds]),
-                             jac=jac, bounds=bounds, constraints=cons, method="SLSQP",
-                             options={"maxiter": 300, "ftol": 1e-12})
+                r = minimize(f_s, np.clip(x0 / S, lo, hi), jac=j_s, bounds=bounds, constraints=c_s,
+                             method="SLSQP", options={"maxiter": 500, "ftol": 1e-12})
             iters += int(r.nit)
-            feasible = all(np.all(np.abs(c["fun"](r.x)) < 1e-6 * max(1.0, np.abs(prob.Q).max())) if c["type"] == "eq"
-                           else np.all(c["fun"](r.x) > -1e-6 * max(1.0, prob.fmax.max() ** 2)) for c in cons)
+            feasible = all(np.all(np.abs(c["fun"](r.x)) < 1e-7) if c["type"] == "eq"
+                           else np.all(c["fun"](r.x) > -1e-7) for c in c_s)
             if r.success and feasible and r.fun < best_val:
-                best, best_val, msg = r.x, r.fun, "solved (SLSQP)"
+                best, best_val, msg = S * r.x, r.fun, "solved (SLSQP)"
             elif best is None:
                 msg = f"SLSQP: {r.message}"
     return best, msg, iters
@@ -344,10 +362,15 @@ def solve_frame(prob: FrameProblem, s: Stability, previous=None, path: str = "au
         x, status, it = solve_convex(prob, s, two_d)
         used = "convex"
     else:
-        # warm starts: the previous frame, and the convex neighbour of the formulation
-        neighbours = {"polynomial": ["point"], "curve": ["none", "planar"]}.get(s.name, ["none"])
-        starts = [previous] + [solve_convex(prob, s.replace(name=nb))[0] for nb in neighbours]
-        x, status, it = solve_nonlinear(prob, s, starts)
+        # warm start from the previous frame; without one (or if it fails), from the
+        # formulation's convex neighbours (the polynomial's: the largest circle inside it)
+        inner = s.replace(name="circle", circle_limit=float(polynomial_limit(np.arange(360.0))[0].min()))
+        neighbours = {"polynomial": [inner], "curve": [s.replace(name="none"), s.replace(name="point")]}.get(
+            s.name, [s.replace(name="none")])
+        x, status, it = (None, "", 0) if previous is None else solve_nonlinear(prob, s, [previous])
+        if x is None:
+            x, status, it2 = solve_nonlinear(prob, s, [solve_convex(prob, nb)[0] for nb in neighbours])
+            it += it2
         used = "nonlinear"
     elapsed = time.perf_counter() - t0
     m = prob.m
@@ -359,3 +382,26 @@ def solve_frame(prob: FrameProblem, s: Stability, previous=None, path: str = "au
     F = x[:m]
     return StabilityFrame(x, F, x[m:], True, status, objective(prob, s, x), float(prob.c0 + prob.Cc @ F),
                           prob.v0 + prob.V @ F, elapsed, used, it)
+
+
+def frame_columns(frames, forces) -> dict:
+    """The recruitment outputs every model reports: success, reserves, rotator-cuff share,
+    r_sc, direction on the glenoid plane, whether it lies inside each published perimeter
+    (scale 1), solve time."""
+    comp = np.array([f.compression for f in frames])
+    shear = np.array([f.shear for f in frames])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        direction = shear / comp[:, None]
+        cuff = forces[:, [MUSCLES.index(m) for m in ("SS", "SC", "IS")]].sum(1) / forces.sum(1)
+    out = {"success": np.array([float(f.success) for f in frames]),
+           "reserve_Nm": np.array([np.linalg.norm(f.reserves) for f in frames]),
+           "rotator_cuff_share": cuff,
+           "r_sc": np.array([f.r_sc for f in frames]),
+           "direction_si": direction[:, 0]}
+    if shear.shape[1] > 1:
+        out["direction_ap"] = direction[:, 1]
+    for name in PERIMETERS:
+        out[f"inside_{name}"] = np.where(np.isnan(comp), np.nan,
+                                         inside(name, np.nan_to_num(shear), np.nan_to_num(comp), Stability())).astype(float)
+    out["solve_ms"] = np.array([1e3 * f.solve_s for f in frames])
+    return out

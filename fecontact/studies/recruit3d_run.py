@@ -15,12 +15,12 @@ from ..parameters3d import Shoulder3DParameters
 
 
 def glenoid_components(reaction, glenoid):
-    """(compression, superior, anterior) of the reaction on the humerus, (..., 3) each: the
-    compression is along the inward normal (towards the glenoid); the direction on the
-    glenoid plane of the force the humerus applies to the glenoid is (-sup, -ant) / comp."""
-    comp = -np.einsum("...i,...i->...", reaction, glenoid[..., 2, :])
-    return comp, np.einsum("...i,...i->...", reaction, glenoid[..., 0, :]), np.einsum(
-        "...i,...i->...", reaction, glenoid[..., 1, :])
+    """(compression, superior, anterior) of the force the humerus applies to the glenoid,
+    (...) each, from the reaction on the humerus: the compression is along the inward
+    normal (positive: the joint is compressed); the direction on the glenoid plane is
+    (superior, anterior) / compression."""
+    dot = lambda k: np.einsum("...i,...i->...", reaction, glenoid[..., k, :])  # noqa: E731
+    return dot(2), -dot(0), -dot(1)
 
 
 def reaction_columns(reaction, glenoid, body_weight_N) -> dict:
@@ -29,13 +29,13 @@ def reaction_columns(reaction, glenoid, body_weight_N) -> dict:
         ratio = np.where(comp > 0, np.hypot(sup, ant) / comp, np.inf)
         return {"R_x_N": reaction[:, 0], "R_y_N": reaction[:, 1], "R_z_N": reaction[:, 2],
                 "R_N": np.linalg.norm(reaction, axis=1), "R_BW": np.linalg.norm(reaction, axis=1) / body_weight_N,
-                "R_compression_N": comp, "R_superior_N": sup, "R_anterior_N": ant,
+                "R_compression_N": comp, "R_superior_N": -sup, "R_anterior_N": -ant,
                 "glenoid_si": sup / comp, "glenoid_ap": ant / comp, "stability_ratio": ratio}
 
 
 def run_motion(p: Shoulder3DParameters, motion: Motion) -> tuple[dict, dict]:
     t0 = time.perf_counter()
-    s = arm_state(p, motion.q, motion.qdot, motion.qddot)
+    s = arm_state(p, motion.q, motion.qdot, motion.qddot, motion.scapula)
     frames = [recruit_state(p, s, k) for k in range(len(motion.t))]
     forces = np.array([f.forces for f in frames])
     reaction = np.array([f.reaction for f in frames])
