@@ -89,7 +89,8 @@ def lowpass(t, x, cutoff_hz: float = LOWPASS_HZ):
     return filtfilt(b, a, x, axis=0)
 
 
-def task_motion(task: str) -> Motion:
+def task_motion(task: str, every: int = 1) -> Motion:
+    """The task's motion (every ``every``-th frame, after filtering and differentiation)."""
     stem, duration = _task(task)
     raw = read_motion(data_dir() / f"{stem}_ik.mot", columns=("plane_elv", "shoulder_elv", "axial_rot"))
     up = read_motion(data_dir() / f"{stem}_ik.mot", columns=("scapula_upward_rot", "shoulder_elv", "axial_rot")).q[:, 0]
@@ -103,7 +104,8 @@ def task_motion(task: str) -> Motion:
     scap = lowpass(t, st)
     qd = np.gradient(q, t, axis=0, edge_order=2)
     qdd = np.gradient(qd, t, axis=0, edge_order=2)
-    return Motion(f"orthoload-{task}", t, q, qd, qdd, scapula=scap)
+    k = slice(None, None, int(every))
+    return Motion(f"orthoload-{task}", t[k], q[k], qd[k], qdd[k], scapula=scap[k])
 
 
 def measured(task: str, at_t=None) -> Measured:

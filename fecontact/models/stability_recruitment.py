@@ -346,7 +346,9 @@ def objective(prob: FrameProblem, s: Stability, x) -> float:
     P, _ = _cost(prob, s)
     val = _muscle_cost(x, P)
     r = _ratio(prob, x)
-    if s.name in ("planar", "curve") or (s.name == "conditional" and r >= s.circle_limit * s.scale):
+    # the conditional penalty's jump at r_sc = limit: the perimeter itself counts as inside
+    # (the infimum over r_sc < limit), to within the solvers' tolerance
+    if s.name in ("planar", "curve") or (s.name == "conditional" and r > s.circle_limit * s.scale * (1 + 1e-6)):
         val += s.u * (curve_tan2(r, s)[0] if s.name == "curve" else r * r)
     return val
 

@@ -60,12 +60,13 @@ def variants(sensitivity: bool = True):
     return out
 
 
-def run_study(tasks=tuple(TASKS), sensitivity: bool = True, on_run=None):
-    """(summary rows, {task: {label: table}}, {task: Measured})."""
+def run_study(tasks=tuple(TASKS), sensitivity: bool = True, on_run=None, every: int = 1):
+    """(summary rows, {task: {label: table}}, {task: Measured}); ``every``: use every n-th
+    kinematic frame (quick looks; the published comparison uses every frame)."""
     p = subject_parameters()
     rows, tables, meas_all = [], {}, {}
     for task in tasks:
-        motion = task_motion(task)
+        motion = task_motion(task, every)
         meas = measured(task, motion.t)
         meas_all[task], tables[task] = meas, {}
         for st in variants(sensitivity):
@@ -100,7 +101,7 @@ STUDY_FILES = ("stability_summary.csv", "stability_summary.md", "stability.json"
                "sensitivity.png") + tuple(f"direction_{t}.png" for t in TASKS) + tuple(f"frames_{t}.csv" for t in TASKS)
 
 
-def write_study(out, tasks=tuple(TASKS), sensitivity: bool = True, on_run=None) -> list[dict]:
+def write_study(out, tasks=tuple(TASKS), sensitivity: bool = True, on_run=None, every: int = 1) -> list[dict]:
     """Run the study and write its table, per-frame tables, summary and figures into out."""
     from .. import __version__
     from ..io import write_json, write_table
@@ -108,7 +109,7 @@ def write_study(out, tasks=tuple(TASKS), sensitivity: bool = True, on_run=None) 
     from ..plotting_stability import plot_directions, plot_errors, plot_magnitudes, plot_sensitivity
 
     t0 = time.perf_counter()
-    rows, tables, meas_all = run_study(tasks, sensitivity, on_run)
+    rows, tables, meas_all = run_study(tasks, sensitivity, on_run, every)
     write_table(out / "stability_summary.csv", summary_table(rows), SUMMARY_COLUMNS)
     d_mm = Stability().glenoid_distance_mm
     for task in tasks:
@@ -130,7 +131,8 @@ def write_study(out, tasks=tuple(TASKS), sensitivity: bool = True, on_run=None) 
     (out / "stability_summary.md").write_text(markdown(rows))
     write_json(out / "stability.json", {"version": __version__, "tasks": list(tasks), "body_weight_N": BODY_WEIGHT_N,
                                         "dumbbell_kg": DUMBBELL_KG, "lowpass_hz": LOWPASS_HZ,
-                                        "wall_s": time.perf_counter() - t0, "sensitivity": sensitivity})
+                                        "wall_s": time.perf_counter() - t0, "sensitivity": sensitivity,
+                                        "every": every})
     return rows
 
 

@@ -1,0 +1,169 @@
+"""Stability formulations (seed 002): the convex and nonlinear paths agree for every convex
+formulation, analytic gradients match finite differences, the curve geometry (Eqs. 16-17)
+matches a direct ray-sphere intersection, the polynomial's orientation, the 2D recruitment
+against an independent QP, and the qualitative findings of seed 002 on the Orthoload data."""
+
+import numpy as np
+import pytest
+import qpsolvers
+from scipy.optimize import approx_fprime
+
+from fecontact.models.recruitment3d import arm_state
+from fecontact.models.stability_recruitment import (FrameProblem, _nonlinear_problem, objective,
+                                                    solve_frame)
+from fecontact.movements import paper_movement
+from fecontact.parameters import ShoulderParameters
+from fecontact.parameters3d import Shoulder3DParameters
+from fecontact.stability import Stability, curve_tan2, inside, perimeter_limit, polynomial_limit
+
+P3 = Shoulder3DParameters()
+CONVEX = ["none", "point", "circle", "ellipse", "planar", "conditional"]
+
+
+def problems_3d(hand_kg=2.0, step=1.0):
+    p = P3.replace(hand_mass_kg=hand_kg)
+    m = paper_movement("fast", step=0.1)
+    s = arm_state(p, m.q, m.qdot, m.qddot)
+    return [FrameProblem.from_reaction(s.W[k], s.Q[k], p.fmax, s.rest_reaction[k], s.directions[k], s.glenoid[k])
+            for k in range(1, len(m.t), 2)]
+
+
+@pytest.mark.parametrize("name", CONVEX)
+def test_convex_and_nonlinear_paths_agree_3d(name):
+    # tighter perimeters than the published ones, so that every constraint is active somewhere
+    st = Stability(name, scale=0.3 if name != "planar" else 1.0, u=10.0)
+    active = 0
+    for prob in problems_3d():
+        a = solve_frame(prob, st, path="convex")
+        b = solve_frame(prob, st, path="nonlinear")
+        assert a.success == b.success, (a.message, b.message)      # both find it, or neither
+        if not a.success:
+            continue
+        assert objective(prob, st, b.x) == pytest.approx(objective(prob, st, a.x), rel=1e-5, abs=1e-8)
+        assert np.allclose(a.forces, b.forces, atol=2e-3 * prob.fmax.max())
+        free = solve_frame(prob, Stability("none"), path="convex")
+        active += abs(objective(prob, st, a.x) - objective(prob, Stability("none"), free.x)) > 1e-6
+    assert active > 0 or name == "none"                    # the formulation changed something
+
+
+@pytest.mark.parametrize("name", CONVEX + ["polynomial"])
+def test_convex_and_nonlinear_paths_agree_2d(name):
+    from fecontact.models.recruitment2d import recruit_2d
+
+    st = Stability(name, scale=0.2 if name not in ("planar", "none") else 1.0, reserve_weight=None)
+    alpha = np.arange(10.0, 171.0, 20.0)
+    a, fa = recruit_2d(ShoulderParameters(), alpha, st, path="convex")
+    b, fb = recruit_2d(ShoulderParameters(), alpha, st, path="nonlinear")
+    assert np.array_equal(a["success"], b["success"]) and a["success"].sum() >= 6
+    for x, y in zip(fa, fb):
+        if x.success:
+            assert y.objective == pytest.approx(x.objective, rel=1e-5, abs=1e-9)
+    ok = a["success"] > 0
+    assert np.allclose(a["F_GH_N"][ok], b["F_GH_N"][ok], rtol=1e-3)
+
+
+def test_perimeter_solutions_lie_inside_and_on_the_perimeter_when_active():
+    for name in ("circle", "ellipse", "polynomial"):
+        st = Stability(name, scale=0.3)
+        for prob in problems_3d()[:6]:
+            fr = solve_frame(prob, st)
+            free = solve_frame(prob, Stability("none"))
+            assert inside(name, fr.shear, fr.compression, st, tol=1e-5)
+            if not inside(name, free.shear, free.compression, st):
+                lim = perimeter_limit(name, fr.shear, st)
+                assert fr.r_sc == pytest.approx(lim, rel=1e-4)
+
+
+def test_point_directs_the_force_at_the_cavity_centre_and_equilibrium_holds():
+    solved = 0
+    for prob in problems_3d(hand_kg=0.0):
+        fr = solve_frame(prob, Stability("point"))
+        if not fr.success:                 # no bounded muscle forces cancel the shear
+            assert "infeasible" in fr.message
+            continue
+        solved += 1
+        assert np.allclose(fr.shear, 0.0, atol=1e-6 * np.abs(prob.fmax).max())
+        assert np.allclose(prob.W @ fr.forces + fr.reserves, prob.Q, atol=1e-7)
+        assert np.all(fr.forces >= -1e-7) and np.all(fr.forces <= prob.fmax * (1 + 1e-9))
+    assert solved >= 3
+
+
+@pytest.mark.parametrize("branch", ["planar", "curve", "polynomial", "ellipse", "conditional-penalty"])
+def test_analytic_gradients_match_finite_differences(branch):
+    name = "conditional" if branch.startswith("conditional") else branch
+    st = Stability(name)
+    prob = problems_3d()[3]
+    x = np.concatenate([0.3 * prob.fmax, [0.1, -0.2, 0.05]])
+    fun, jac, cons = _nonlinear_problem(prob, st, branch)
+    h = 1e-6 * np.maximum(1.0, np.abs(x))
+    num = np.array([(fun(x + e) - fun(x - e)) / (2 * e.max()) for e in np.diag(h)])
+    assert np.allclose(jac(x), num, rtol=1e-5, atol=1e-9)
+    for c in cons:
+        num_c = np.array([(c["fun"](x + e) - c["fun"](x - e)) / (2 * e.max()) for e in np.diag(h)]).T
+        assert np.allclose(c["jac"](x), num_c, rtol=1e-5, atol=1e-6 * np.abs(num_c).max() + 1e-9)
+
+
+def test_curve_penalty_geometry_matches_a_ray_sphere_intersection():
+    st = Stability("curve")
+    R, d_hg = st.curve_radius_mm, st.glenoid_distance_mm
+    assert R == pytest.approx(101.0)                      # 40 mm high, 2 mm deep
+    centre = np.array([0.0, 0.0, -(d_hg - R)])           # on the axis, R - d_hg beyond the head
+    for theta in np.radians([2.0, 10.0, 25.0, 40.0]):
+        u = np.array([np.sin(theta), 0.0, -np.cos(theta)])   # from the head centre towards the glenoid
+        # ray x = t u meets |x - centre| = R at the positive root
+        b = u @ (-centre)
+        t = -b + np.sqrt(b * b - (centre @ centre - R * R))
+        normal = (t * u - centre) / R
+        alpha = np.arccos(abs(u @ normal))
+        val, _ = curve_tan2(np.tan(theta), st)
+        assert val == pytest.approx(np.tan(alpha) ** 2, rel=1e-9)
+        assert val < np.tan(theta) ** 2                   # seed 002: the curve penalty is the smaller
+    r = np.array([0.05, 0.3, 0.8])
+    num = (curve_tan2(r + 1e-7, st)[0] - curve_tan2(r - 1e-7, st)[0]) / 2e-7
+    assert np.allclose(curve_tan2(r, st)[1] * r, num, rtol=1e-6)
+
+
+def test_polynomial_orientation_and_values():
+    b = np.arange(0.0, 360.0, 1.0)
+    L = polynomial_limit(b)[0]
+    # smallest towards the anterior rim (beta 90), largest superior (0) and inferior (180)
+    assert 45 < b[np.argmin(L)] < 135 and 0.26 < L.min() < 0.27
+    assert L[0] == pytest.approx(0.5092, abs=1e-4) and L[180] == pytest.approx(0.534, abs=2e-3)
+    assert 225 < b[np.argmin(np.where(b > 180, L, 1))] < 315
+    dL = polynomial_limit(b)[1]
+    assert np.allclose(dL[1:-1], (L[2:] - L[:-2]) / 2, atol=1e-5)
+
+
+def test_2d_recruitment_without_stability_is_an_independent_qp():
+    from fecontact.models.recruitment2d import fmax_2d, problems_2d, recruit_2d
+
+    params = ShoulderParameters()
+    alpha = np.array([15.0, 45.0, 90.0, 135.0])
+    table, frames = recruit_2d(params, alpha, Stability("none", reserve_weight=None))
+    fmax = fmax_2d()
+    for prob, fr in zip(problems_2d(params, alpha, fmax)[0], frames):
+        ref = qpsolvers.solve_qp(np.diag(2 / fmax**2), np.zeros(6), A=prob.W, b=prob.Q, lb=np.zeros(6),
+                                 ub=fmax, solver="daqp")
+        assert np.allclose(fr.forces, ref, atol=1e-5 * fmax.max())
+        assert prob.W @ fr.forces == pytest.approx(prob.Q, abs=1e-8)
+    # F_GH balances the muscles and loads: compare with the algebraic force balance
+    from fecontact.loads import external_loads
+    from fecontact.muscle_lines import muscle_lines
+
+    gh, st = params.split_abduction(alpha)
+    lines = muscle_lines(params, np.radians(gh))
+    loads = sum(f for _, f in external_loads(params, np.radians(gh), np.radians(st)))
+    forces = np.column_stack([table[f"F_{m}_N"] for m in ("MD", "AD", "PD", "SS", "SC", "IS")])
+    f_gh = -((forces[..., None] * lines.direction).sum(1) + loads)
+    assert np.allclose(table["F_GH_x_N"], f_gh[:, 0], atol=1e-6) and np.allclose(table["F_GH_y_N"], f_gh[:, 1], atol=1e-6)
+
+
+def test_bad_stability_input_is_one_line():
+    from fecontact.errors import InputError
+
+    with pytest.raises(InputError, match="--stability"):
+        Stability("square")
+    with pytest.raises(InputError, match="u"):
+        Stability("planar", u=-1.0)
+    with pytest.raises(InputError, match="glenoid_depth_mm"):
+        Stability("curve", glenoid_depth_mm=30.0)
