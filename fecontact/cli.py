@@ -17,6 +17,7 @@ from .config import load_parameters, save_parameters
 from .errors import InputError, SolverError
 from .fe_parameters import FEParameters
 from .parameters import MUSCLES, REFERENCE_MUSCLE, ShoulderParameters
+from .stability import FORMULATIONS, Stability
 
 EXIT_OK, EXIT_INPUT, EXIT_SOLVER = 0, 2, 3
 
@@ -139,16 +140,51 @@ def build_parser() -> argparse.ArgumentParser:
                         "pulley, Newton convergence); print a table and write OUT/verify.json. "
                         "Exit 0 only if every check passes.")
     _add_output(ve, required=False, help_text="folder for verify.json (default: none)")
-    st = sub.add_parser("study", help="articular-contact studies: rotator cuff deficiency, handheld load",
+    st = sub.add_parser("study", help="studies: rotator cuff deficiency, handheld load, stability formulations, "
+                        "2D stability coupled with articular contact",
                         description="deficiency: healthy, SS, SS+IS and SS+SC+IS deficient shoulders "
                         "(translation, contact angle); load: handheld mass 0 to 10 kg (maximal "
-                        "translation, F_GH, F_MD). Each writes one table and one figure into OUT.")
-    st.add_argument("name", choices=["deficiency", "load"], help="which study")
+                        "translation, F_GH, F_MD); each writes one table and one figure into OUT. "
+                        "stability: every stability formulation of seed 002 on the three Orthoload S8R "
+                        "raises against the in vivo force (summary table, per-frame tables, figures). "
+                        "coupling: each formulation's 2D recruitment turned into angle-dependent muscle "
+                        "ratios for the articular-contact model (contact angle and translation).")
+    st.add_argument("name", choices=["deficiency", "load", "stability", "coupling"], help="which study")
     st.add_argument("--from", dest="start", type=float, default=10.0, metavar="DEG", help="first angle (default 10)")
     st.add_argument("--to", dest="stop", type=float, default=170.0, metavar="DEG", help="last angle (default 170)")
     st.add_argument("--step", type=float, default=10.0, metavar="DEG", help="angle step (default 10)")
     st.add_argument("--config", metavar="FILE.toml", help="parameters (see `fecontact config`)")
+    st.add_argument("--tasks", default="lateral,anterior,posterior", metavar="T1,T2",
+                    help="stability: Orthoload tasks (default all three)")
+    st.add_argument("--no-sensitivity", action="store_true", help="stability: skip the u and scale runs")
+    st.add_argument("--every", type=int, default=1, metavar="N", help="stability: every N-th frame (default 1)")
+    st.add_argument("--formulations", default=",".join(FORMULATIONS), metavar="A,B",
+                    help="coupling: formulations (default all)")
     _add_output(st)
+    rc = sub.add_parser("recruit", help="muscle recruitment with a stability formulation (seed 002), 2D or 3D",
+                        description="Static optimisation, min sum (F/Fmax)^2 (+ penalty) under equilibrium, "
+                        "0 <= F <= Fmax and the chosen stability formulation. 2D: the algebraic model's "
+                        "geometry over an abduction sweep; 3D: seed 000's model over a movement, a motion "
+                        "file or an Orthoload task. Writes OUT/recruit.csv, recruit.json, recruit.png.")
+    rc.add_argument("--model", default="3d", choices=["2d", "3d"], help="2d or 3d (default 3d)")
+    rc.add_argument("--stability", default="none", metavar="NAME", help=", ".join(FORMULATIONS))
+    rc.add_argument("--u", type=float, default=3.0, help="penalty weight (default 3)")
+    rc.add_argument("--scale", type=float, default=1.0, help="perimeter scale (default 1)")
+    rc.add_argument("--reserve-weight", default="10", metavar="V|none",
+                    help="weight of the squared reserve moments (default 10; none: no reserves)")
+    rc.add_argument("--path", default="auto", choices=["auto", "convex", "nonlinear"],
+                    help="solution path (default auto: convex where the formulation has one)")
+    rc.add_argument("--movement", default=None, metavar="NAME|FILE", help="3d: slow, rotation, fast, invivo, or a file")
+    rc.add_argument("--motion", default=None, metavar="FILE.mot", help="3d: an OpenSim .mot (or CSV) motion")
+    rc.add_argument("--task", default=None, metavar="NAME", help="3d: Orthoload task lateral, anterior or posterior "
+                    "(its kinematics, 2.4 kg dumbbell, 830 N subject)")
+    rc.add_argument("--hand-mass", type=float, default=None, metavar="KG", help="handheld mass")
+    rc.add_argument("--step", type=float, default=None, metavar="S|DEG", help="3d: time step of the paper's "
+                    "movements (s, default 0.01); 2d: angle step (deg, default 1)")
+    rc.add_argument("--from", dest="start", type=float, default=0.0, metavar="DEG", help="2d: first angle")
+    rc.add_argument("--to", dest="stop", type=float, default=180.0, metavar="DEG", help="2d: last angle")
+    rc.add_argument("--config", metavar="FILE.toml", help="2d: parameters; 3d: its [s4] table")
+    _add_output(rc)
     r3 = sub.add_parser("recruit3d", help="3D recruitment (seed 000): pseudo-inverse and null-space QP",
                         description="Drive the 3D rigid shoulder of seed 000 through a movement (slow, "
                         "rotation, fast, invivo, or a .mot/.csv file with plane_elv, shoulder_elv, "
@@ -200,12 +236,25 @@ def _cmd_recruit3d(args) -> int:
 def _cmd_study(args) -> int:
     from .config import load_fe_parameters
     from .io import ensure_dir, prepare_output
-    from .studies.ac_studies import deficiency_study, load_study
     from .sweep import sweep_angles
 
+    if args.name == "stability":
+        return _study_stability(args)
     angles = sweep_angles(args.start, args.stop, args.step)
     params = load_parameters(args.config) if args.config else ShoulderParameters()
     fe = load_fe_parameters(args.config) if args.config else None
+    if args.name == "coupling":
+        from .studies.stability_coupling import COUPLING_FILES, write_coupling
+
+        names = [n for n in args.formulations.split(",") if n]
+        for n in names:
+            Stability(n)
+        out = ensure_dir(prepare_output(args.out, COUPLING_FILES, args.force))
+        rows = write_coupling(out, names, angles, params, fe)
+        print(f"{len(rows)} formulations coupled with the AC model; written to {out}")
+        return EXIT_OK
+    from .studies.ac_studies import deficiency_study, load_study
+
     files = {"deficiency": ("deficiency.csv", "deficiency.png"), "load": ("load.csv", "load.png")}[args.name]
     out = ensure_dir(prepare_output(args.out, files, args.force))
     if args.name == "deficiency":
@@ -214,6 +263,111 @@ def _cmd_study(args) -> int:
         load_study(out, angles, params=params, fe=fe)
     print(f"written to {out}")
     return EXIT_OK
+
+
+def _study_stability(args) -> int:
+    from .io import ensure_dir, prepare_output
+    from .orthoload import TASKS
+    from .studies.stability_study import STUDY_FILES, write_study
+
+    tasks = [t for t in args.tasks.split(",") if t]
+    bad = [t for t in tasks if t not in TASKS]
+    if bad or not tasks:
+        raise InputError("--tasks", f"{bad[0] if bad else args.tasks!r} is not one of {', '.join(TASKS)}")
+    if args.every < 1:
+        raise InputError("--every", f"{args.every} not allowed: use 1 or more")
+    out = ensure_dir(prepare_output(args.out, STUDY_FILES, args.force))
+
+    def echo(task, label, row):
+        print(f"  {task:9s} {label:26s} RMSE {row['rmse_BW_pct']:6.1f} %BW, {row['task_s']:5.2f} s", flush=True)
+    rows = write_study(out, tuple(tasks), not args.no_sensitivity, echo, args.every)
+    best = {t: min((r for r in rows if r["task"] == t), key=lambda r: r["rmse_BW_pct"]) for t in tasks}
+    for t, r in best.items():
+        print(f"{t}: lowest magnitude RMSE {r['rmse_BW_pct']:.1f} %BW ({r['formulation']})")
+    print(f"written to {out}")
+    return EXIT_OK
+
+
+def _stability(args) -> "Stability":
+    text = str(args.reserve_weight).strip().lower()
+    if text == "none":
+        reserve = None
+    else:
+        try:
+            reserve = float(text)
+        except ValueError:
+            raise InputError("--reserve-weight", f"{args.reserve_weight!r} is not a number or 'none'") from None
+    try:
+        return Stability(args.stability, u=args.u, scale=args.scale, reserve_weight=reserve)
+    except InputError as err:
+        field = {"u": "--u", "scale": "--scale", "reserve_weight": "--reserve-weight"}.get(err.field, err.field)
+        raise InputError(field, err.problem) from None
+
+
+def _cmd_recruit(args) -> int:
+    from pathlib import Path
+
+    from .io import ensure_dir, prepare_output, write_json, write_table
+    from .plotting_stability import plot_recruit
+
+    st = _stability(args)
+    files = ("recruit.csv", "recruit.json", "recruit.png")
+    if args.model == "2d":
+        from .models.recruitment2d import recruit_2d
+        from .sweep import sweep_angles
+
+        params = load_parameters(args.config) if args.config else ShoulderParameters()
+        if args.hand_mass is not None:
+            params = params.replace(hand_mass_kg=args.hand_mass)
+        angles = sweep_angles(args.start, args.stop, args.step or 1.0)
+        out = ensure_dir(prepare_output(args.out, files, args.force))
+        t0 = time.perf_counter()
+        table, frames = recruit_2d(params, angles, st, path=args.path)
+        meta = {"model": "2d", "stability": st.name, "u": st.u, "scale": st.scale, "reserve_weight": st.reserve_weight,
+                "path": args.path, "frames": len(angles), "wall_s": time.perf_counter() - t0,
+                "failed_frames": [(float(a), f.message) for a, f in zip(angles, frames) if not f.success]}
+        x_key, x_label, peak = "alpha_deg", "abduction (deg)", np.nanmax(table["F_GH_BW"])
+    else:
+        from .config import load_3d_parameters
+        from .movements import paper_movement, read_motion
+        from .parameters3d import Shoulder3DParameters
+        from .studies.stability_run import run_stability_3d
+
+        given = [a for a in (args.movement, args.motion, args.task) if a is not None]
+        if len(given) > 1:
+            raise InputError("--movement", "give one of --movement, --motion, --task")
+        base = load_3d_parameters(args.config) if args.config else Shoulder3DParameters()
+        if args.task is not None:
+            from .orthoload import subject_parameters, task_motion
+
+            motion, p = task_motion(args.task), subject_parameters(base)
+        else:
+            name = args.motion or args.movement or "slow"
+            p = base
+            if Path(name).suffix.lower() in (".mot", ".csv"):
+                motion = read_motion(name)
+            else:
+                step = args.step or 0.01
+                if not step > 0:
+                    raise InputError("--step", f"{step:g} s not allowed: the step must be > 0 s")
+                motion = paper_movement(name, step)
+        if args.hand_mass is not None:
+            try:
+                p = p.replace(hand_mass_kg=args.hand_mass)
+            except InputError as err:
+                raise InputError("--hand-mass", err.problem) from None
+        out = ensure_dir(prepare_output(args.out, files, args.force))
+        table, meta = run_stability_3d(p, motion, st, args.path)
+        meta["model"] = "3d"
+        x_key, x_label, peak = "time_s", "time (s)", np.nanmax(table["R_BW"])
+    write_table(out / "recruit.csv", table, list(table))
+    write_json(out / "recruit.json", dict(meta, version=__version__))
+    plot_recruit(table, out / "recruit.png", f"{args.model} recruitment, stability {st.name}", x_key, x_label,
+                 st.glenoid_distance_mm)
+    failed = len(meta["failed_frames"])
+    print(f"{args.model} recruitment ({st.name}): {meta['frames']} frames, peak GH force {100 * peak:.1f} %BW, "
+          f"{failed} frames without a solution, {meta['wall_s']:.2f} s; written to {out}")
+    return EXIT_OK if failed == 0 else EXIT_SOLVER
 
 
 def _cmd_verify(args) -> int:
@@ -300,7 +454,8 @@ def main(argv=None) -> int:
             parser.print_help()
             return EXIT_INPUT
         commands = {"sweep": _cmd_sweep, "config": _cmd_config, "validate": _cmd_validate,
-                    "verify": _cmd_verify, "study": _cmd_study, "recruit3d": _cmd_recruit3d}
+                    "verify": _cmd_verify, "study": _cmd_study, "recruit3d": _cmd_recruit3d,
+                    "recruit": _cmd_recruit}
         return commands[args.command](args)
     except InputError as err:
         print(f"fecontact: error: {err}", file=sys.stderr)

@@ -123,3 +123,25 @@ def plot_recruit(table: dict, path, title: str, x_key: str, x_label: str, distan
         a.grid(alpha=0.3)
     fig.suptitle(title)
     _save(fig, path)
+
+
+def plot_coupling(curves: dict, path) -> None:
+    """Contact angle of the rigid 2D recruitment and of the AC model it drives, and the AC
+    head translation, formulation by formulation."""
+    from .plotting import shade_rims
+
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
+    shade_rims(ax, "beyond the rims")
+    for name, (rigid, table, idx) in curves.items():
+        c = COLORS.get(name, "k")
+        ax.plot(rigid["alpha_deg"], rigid["contact_angle_deg"], "--", color=c, lw=1)
+        ok = table["converged"] > 0
+        ax.plot(table["alpha_deg"][ok], table["contact_angle_deg"][ok], "-", color=c, lw=1.5, label=f"{name} (FE)")
+        ax2.plot(table["alpha_deg"][ok], table["translation_mm"][ok], "-", color=c, label=name)
+    ax.set(xlabel="abduction (deg)", ylabel="contact angle (deg, + superior)", ylim=(-45, 45),
+           title="dashed: rigid recruitment; solid: AC model with its ratios")
+    ax2.set(xlabel="abduction (deg)", ylabel="head translation (mm, + superior)")
+    for a in (ax, ax2):
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7)
+    _save(fig, path)

@@ -60,10 +60,13 @@ class Chain:
 
 class ShoulderFE:
     """Builds the coupled system. ``head``: 'pinned' (ball-socket, BS) or 'free'
-    (articular contact, AC: needs ``cartilage``, see models.contact_case)."""
+    (articular contact, AC: needs ``cartilage``, see models.contact_case).
+    ``ratio_schedule``: optional callable alpha_deg -> the six ratios r_K (MUSCLES order,
+    r_MD = 1) at that total abduction, replacing the constant ratios of ``params`` in the
+    ratio element (a muscle whose ratio is zero everywhere should be made deficient)."""
 
     def __init__(self, params: ShoulderParameters, fe: FEParameters | None = None,
-                 head: str = "pinned", cartilage=None):
+                 head: str = "pinned", cartilage=None, ratio_schedule=None):
         self.params, self.fe, self.head = params, fe or FEParameters(), head
         fe = self.fe
         dm, ps = DofMap(), PointSet()
@@ -128,7 +131,9 @@ class ShoulderFE:
             self.insertion_pts[name], self.origin_pts[name] = ins, org
             pairs.append((ins, org))
         self.uel = RatioElement((node1, node2), pairs, fe.captor_stiffness_N_per_mm,
-                                fe.captor_length_mm, params.ratios[1:])
+                                fe.captor_length_mm,
+                                params.ratios[1:] if ratio_schedule is None
+                                else (lambda step: np.asarray(ratio_schedule(step.alpha_deg))[1:]))
         comps.append(self.uel)
         self.nodes = {"node1": node1, "node2": node2, "node7": node7, "node8": node8}
 

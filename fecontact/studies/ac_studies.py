@@ -13,8 +13,8 @@ from ..parameters import ShoulderParameters
 DEFICIENCY_CASES = {"healthy": [], "SS": ["SS"], "SS+IS": ["SS", "IS"], "SS+SC+IS": ["SS", "SC", "IS"]}
 
 
-def ac_sweep(params: ShoulderParameters, angles, fe: FEParameters | None = None):
-    model = ShoulderFE(params, fe, head="free")
+def ac_sweep(params: ShoulderParameters, angles, fe: FEParameters | None = None, ratio_schedule=None):
+    model = ShoulderFE(params, fe, head="free", ratio_schedule=ratio_schedule)
     sweep = model.sweep(np.asarray(angles, dtype=float))
     return sweep.table(params.body_weight_N, angles), sweep
 

@@ -1,0 +1,92 @@
+"""2D stability formulations tested against deformable contact: each formulation's 2D
+recruitment (rigid head, on the algebraic model's geometry) is turned into angle-dependent
+muscle ratios r_K(alpha) = F_K / F_MD, which drive the articular-contact finite-element
+model (S3); the FE contact angle and head translation are compared with the rigid
+recruitment's contact angle (and its zero translation).
+
+Ratios are interpolated linearly in alpha between the recruitment angles. They are only
+defined where the middle deltoid carries force: angles where F_MD < 2 % of its Fmax are
+dropped from the schedule (and reported). A muscle with zero ratio at every angle is
+made deficient in the FE model (a slack cable chain has no equilibrium)."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..io import write_table
+from ..models.recruitment2d import fmax_2d, recruit_2d
+from ..parameters import MUSCLES, ShoulderParameters
+from ..stability import Stability
+from .ac_studies import ac_sweep
+
+MIN_MD_FRACTION = 0.02
+COUPLING_FILES = ("coupling.csv", "coupling_summary.csv", "coupling.png")
+
+
+def ratio_schedule(table, fmax):
+    """(callable alpha_deg -> ratios, angles used, deficient muscles) from a 2D recruitment."""
+    forces = np.column_stack([table[f"F_{m}_N"] for m in MUSCLES])
+    ok = (table["success"] > 0) & (forces[:, 0] >= MIN_MD_FRACTION * fmax[0])
+    alpha = table["alpha_deg"][ok]
+    ratios = forces[ok] / forces[ok, :1]
+    ratios = np.where(ratios < 1e-9, 0.0, ratios)
+    deficient = [m for j, m in enumerate(MUSCLES) if j > 0 and np.all(ratios[:, j] == 0.0)]
+
+    def schedule(alpha_deg):
+        return np.array([np.interp(alpha_deg, alpha, ratios[:, j]) for j in range(len(MUSCLES))])
+    return schedule, alpha, deficient
+
+
+def couple(name: str, angles, params: ShoulderParameters | None = None, fe=None):
+    """(rigid table, FE table, info) of one formulation."""
+    params = params or ShoulderParameters()
+    st = Stability(name, reserve_weight=None)
+    rigid, _ = recruit_2d(params, angles, st)
+    schedule, used, deficient = ratio_schedule(rigid, fmax_2d())
+    base = params.with_deficient(deficient) if deficient else params
+    fe_angles = np.asarray([a for a in angles if used.min() <= a <= used.max()], dtype=float)
+    t0 = time.perf_counter()
+    table, sweep = ac_sweep(base, fe_angles, fe, ratio_schedule=schedule)
+    info = {"formulation": name, "deficient": deficient, "angles": fe_angles, "wall_s": time.perf_counter() - t0,
+            "success": sweep.success, "message": sweep.message}
+    return rigid, table, info
+
+
+def write_coupling(out, names, angles, params=None, fe=None, echo=print) -> list[dict]:
+    from ..plotting_stability import plot_coupling
+
+    rows, curves = [], {}
+    long = {k: [] for k in ("formulation", "alpha_deg", "rigid_contact_angle_deg", "fe_contact_angle_deg",
+                             "translation_mm", "rigid_F_GH_N", "fe_F_GH_N", "converged")}
+    for k, name in enumerate(names):
+        rigid, table, info = couple(name, angles, params, fe)
+        idx = np.searchsorted(rigid["alpha_deg"], info["angles"])
+        ok = table["converged"] > 0
+        d_beta = table["contact_angle_deg"][ok] - rigid["contact_angle_deg"][idx][ok]
+        row = {"formulation": k, "name": name, "angles": len(info["angles"]), "converged": int(ok.sum()),
+               "max_abs_contact_angle_difference_deg": float(np.max(np.abs(d_beta))) if ok.any() else np.nan,
+               "mean_contact_angle_difference_deg": float(np.mean(d_beta)) if ok.any() else np.nan,
+               "max_abs_translation_mm": float(np.nanmax(np.abs(table["translation_mm"][ok]))) if ok.any() else np.nan,
+               "max_F_GH_difference_pct": float(np.max(np.abs(table["F_GH_N"][ok] / rigid["F_GH_N"][idx][ok] - 1)) * 100)
+               if ok.any() else np.nan, "wall_s": info["wall_s"]}
+        rows.append(row)
+        curves[name] = (rigid, table, idx)
+        for a, j in zip(info["angles"], range(len(info["angles"]))):
+            long["formulation"].append(k)
+            long["alpha_deg"].append(a)
+            long["rigid_contact_angle_deg"].append(rigid["contact_angle_deg"][idx[j]])
+            long["fe_contact_angle_deg"].append(table["contact_angle_deg"][j])
+            long["translation_mm"].append(table["translation_mm"][j])
+            long["rigid_F_GH_N"].append(rigid["F_GH_N"][idx[j]])
+            long["fe_F_GH_N"].append(table["F_GH_N"][j])
+            long["converged"].append(table["converged"][j])
+        echo(f"{name:11s} {row['converged']}/{row['angles']} angles, contact angle FE - rigid up to "
+             f"{row['max_abs_contact_angle_difference_deg']:.2f} deg, |translation| up to {row['max_abs_translation_mm']:.2f} mm"
+             + ("" if info["success"] else f" ({info['message'][:100]})"))
+    write_table(out / "coupling.csv", long, list(long))
+    summary = {k: [r[k] for r in rows] for k in rows[0] if k != "name"}
+    write_table(out / "coupling_summary.csv", summary, list(summary))
+    plot_coupling(curves, out / "coupling.png")
+    return rows
