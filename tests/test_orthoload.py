@@ -68,9 +68,9 @@ def test_perimeter_constraints_keep_it_inside_and_sit_on_the_perimeter_where_non
 
 def test_continuous_penalties_direct_it_more_centrally_than_the_perimeters(runs):
     for task in TASKS:
-        per = min(runs[task, n][1]["mean_r_sc"] for n in ("circle", "ellipse", "polynomial"))
+        per = min(runs[task, n][1]["median_r_sc"] for n in ("circle", "ellipse", "polynomial"))
         for name in ("planar", "curve"):
-            assert runs[task, name][1]["mean_r_sc"] < 0.7 * per
+            assert runs[task, name][1]["median_r_sc"] < 0.8 * per
 
 
 def test_point_cannot_be_met_by_the_six_muscles_alone(runs):

@@ -6,7 +6,6 @@ against an independent QP, and the qualitative findings of seed 002 on the Ortho
 import numpy as np
 import pytest
 import qpsolvers
-from scipy.optimize import approx_fprime
 
 from fecontact.models.recruitment3d import arm_state
 from fecontact.models.stability_recruitment import (FrameProblem, _nonlinear_problem, objective,

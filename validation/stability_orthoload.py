@@ -36,19 +36,20 @@ def main(out: Path) -> str:
     rows = write_study(s_out)
     base = [r for r in rows if r["u"] == 3.0 and r["scale"] == 1.0]
     md = ["| task | formulation | RMSE paper (%BW) | RMSE fecontact (%BW) | max over / under | inside circle | "
-          "on perimeter | mean r_sc | direction RMSE (fecontact) |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+          "on perimeter | median r_sc | joint distracted | direction RMSE (fecontact) |",
+          "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in base:
         md.append(f"| {r['task']} | {r['formulation']} | {paper_value(r['task'], r['formulation'])} | "
                   f"{r['rmse_BW_pct']:.1f} | {r['max_over_BW_pct']:+.0f} / {r['max_under_BW_pct']:+.0f} | "
-                  f"{100 * r['inside_circle']:.0f} % | {100 * r['on_perimeter']:.0f} % | {r['mean_r_sc']:.2f} | "
-                  f"{r['direction_rmse']:.2f} |")
+                  f"{100 * r['inside_circle']:.0f} % | {100 * r['on_perimeter']:.0f} % | {r['median_r_sc']:.2f} | "
+                  f"{100 * r['distracted']:.0f} % | {r['direction_rmse']:.2f} |")
     sens = [r for r in rows if not (r["u"] == 3.0 and r["scale"] == 1.0)]
     md += ["", "Sensitivity (u, perimeter scale):", "",
-           "| task | formulation | u | scale | RMSE (%BW) | peak (%BW) | mean r_sc | rotator cuff share |",
+           "| task | formulation | u | scale | RMSE (%BW) | peak (%BW) | median r_sc | rotator cuff share |",
            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in sens + [r for r in base if r["formulation"] in ("planar", "curve", "polynomial")]:
         md.append(f"| {r['task']} | {r['formulation']} | {r['u']:g} | {r['scale']:g} | {r['rmse_BW_pct']:.1f} | "
-                  f"{r['peak_BW_pct']:.0f} | {r['mean_r_sc']:.2f} | {r['rotator_cuff_share']:.2f} |")
+                  f"{r['peak_BW_pct']:.0f} | {r['median_r_sc']:.2f} | {r['rotator_cuff_share']:.2f} |")
     coupling = write_coupling(c_out, ["none", "point", "circle", "ellipse", "polynomial", "conditional", "planar",
                                       "curve"], np.arange(10.0, 171.0, 5.0))
     md += ["", "2D formulations driving the articular-contact model (10 to 170 deg, every 5):", "",

@@ -33,18 +33,24 @@ def reaction_columns(reaction, glenoid, body_weight_N) -> dict:
                 "glenoid_si": sup / comp, "glenoid_ap": ant / comp, "stability_ratio": ratio}
 
 
-def run_motion(p: Shoulder3DParameters, motion: Motion) -> tuple[dict, dict]:
-    t0 = time.perf_counter()
-    s = arm_state(p, motion.q, motion.qdot, motion.qddot, motion.scapula)
-    frames = [recruit_state(p, s, k) for k in range(len(motion.t))]
-    forces = np.array([f.forces for f in frames])
-    reaction = np.array([f.reaction for f in frames])
+def motion_columns(p: Shoulder3DParameters, motion: Motion, s, forces, reaction) -> dict:
+    """The columns every 3D run shares: time, angles, Q, forces and % Fmax, reaction."""
     table = {"time_s": motion.t}
     table.update({f"{a}_deg": np.degrees(motion.q[:, k]) for k, a in enumerate(("phi", "theta", "psi"))})
     table.update({f"Q_{a}_Nm": s.Q[:, k] for k, a in enumerate(("phi", "theta", "psi"))})
     table.update({f"F_{m}_N": forces[:, j] for j, m in enumerate(MUSCLES)})
     table.update({f"F_{m}_pct_Fmax": 100 * forces[:, j] / p.fmax[j] for j, m in enumerate(MUSCLES)})
     table.update(reaction_columns(reaction, s.glenoid, p.body_weight_N))
+    return table
+
+
+def run_motion(p: Shoulder3DParameters, motion: Motion) -> tuple[dict, dict]:
+    t0 = time.perf_counter()
+    s = arm_state(p, motion.q, motion.qdot, motion.qddot, motion.scapula)
+    frames = [recruit_state(p, s, k) for k in range(len(motion.t))]
+    forces = np.array([f.forces for f in frames])
+    reaction = np.array([f.reaction for f in frames])
+    table = motion_columns(p, motion, s, forces, reaction)
     table["status_ok"] = np.array([float(f.status == "ok") for f in frames])
     table["bounded_qp"] = np.array([float(f.bounded) for f in frames])
     table["solve_ms"] = np.array([1e3 * f.solve_s for f in frames])

@@ -10,10 +10,9 @@ import numpy as np
 from ..models.recruitment3d import arm_state
 from ..models.stability_recruitment import FrameProblem, frame_columns, solve_frame
 from ..movements import Motion
-from ..parameters import MUSCLES
 from ..parameters3d import Shoulder3DParameters
 from ..stability import Stability
-from .recruit3d_run import reaction_columns
+from .recruit3d_run import motion_columns
 
 
 def frame_problems(p: Shoulder3DParameters, motion: Motion):
@@ -35,12 +34,7 @@ def run_stability_3d(p: Shoulder3DParameters, motion: Motion, stability: Stabili
         prev = fr.x if fr.success else prev
     forces = np.array([f.forces for f in frames])
     reaction = s.rest_reaction - np.einsum("nm,nmi->ni", forces, s.directions)
-    table = {"time_s": motion.t}
-    table.update({f"{a}_deg": np.degrees(motion.q[:, k]) for k, a in enumerate(("phi", "theta", "psi"))})
-    table.update({f"Q_{a}_Nm": s.Q[:, k] for k, a in enumerate(("phi", "theta", "psi"))})
-    table.update({f"F_{m}_N": forces[:, j] for j, m in enumerate(MUSCLES)})
-    table.update({f"F_{m}_pct_Fmax": 100 * forces[:, j] / p.fmax[j] for j, m in enumerate(MUSCLES)})
-    table.update(reaction_columns(reaction, s.glenoid, p.body_weight_N))
+    table = motion_columns(p, motion, s, forces, reaction)
     table.update(frame_columns(frames, forces))
     failed = [(float(motion.t[k]), f.message) for k, f in enumerate(frames) if not f.success]
     meta = {"motion": motion.name, "stability": stability.name, "u": stability.u, "scale": stability.scale,

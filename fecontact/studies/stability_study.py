@@ -19,7 +19,7 @@ SENSITIVITY = [("planar", "u", 1.0), ("planar", "u", 10.0), ("curve", "u", 1.0),
 SUMMARY_COLUMNS = ["task", "formulation", "u", "scale", "frames", "solved", "rmse_BW_pct", "max_over_BW_pct",
                    "max_under_BW_pct", "peak_BW_pct", "measured_peak_BW_pct", "mean_si", "mean_ap",
                    "measured_mean_si", "measured_mean_ap", "direction_rmse", "inside_circle", "inside_ellipse",
-                   "inside_polynomial", "on_perimeter", "mean_r_sc", "rotator_cuff_share", "max_reserve_Nm",
+                   "inside_polynomial", "on_perimeter", "median_r_sc", "distracted", "rotator_cuff_share", "max_reserve_Nm",
                    "ms_per_frame", "task_s"]
 
 
@@ -47,7 +47,8 @@ def compare(table: dict, meas, stability: Stability, body_weight_N: float) -> di
             "inside_circle": float(np.nanmean(table["inside_circle"][ok])),
             "inside_ellipse": float(np.nanmean(table["inside_ellipse"][ok])),
             "inside_polynomial": float(np.nanmean(table["inside_polynomial"][ok])),
-            "on_perimeter": float(on[ok].mean()), "mean_r_sc": float(np.nanmean(table["r_sc"][ok])),
+            "on_perimeter": float(on[ok].mean()), "median_r_sc": float(np.nanmedian(table["r_sc"][ok])),
+            "distracted": float(np.mean(table["R_compression_N"][ok] <= 0)),
             "rotator_cuff_share": float(np.nanmean(table["rotator_cuff_share"][ok])),
             "max_reserve_Nm": float(np.nanmax(table["reserve_Nm"])),
             "ms_per_frame": float(np.mean(table["solve_ms"]))}

@@ -1,0 +1,28 @@
+"""Solve time of each stability formulation, per frame and per task, on the Orthoload S8R
+lateral raise (201 frames), on both solution paths where a formulation has a convex one.
+
+Run: python benchmarks/bench_stability.py
+"""
+
+import time
+
+import numpy as np
+
+from fecontact.orthoload import subject_parameters, task_motion
+from fecontact.stability import FORMULATIONS, Stability
+from fecontact.studies.stability_run import run_stability_3d
+
+p = subject_parameters()
+motion = task_motion("lateral")
+run_stability_3d(p, task_motion("lateral", every=20), Stability("circle"))          # first calls
+print(f"lateral raise, {len(motion.t)} frames (seed 002's MATLAB RMR solver: 43 to 69 s per task)")
+print("| formulation | path | per task (s) | mean per frame (ms) | max per frame (ms) | frames unsolved |")
+print("| --- | --- | --- | --- | --- | --- |")
+for name in FORMULATIONS:
+    paths = ["convex", "nonlinear"] if name in ("none", "point", "circle", "ellipse", "planar", "conditional") else ["nonlinear"]
+    for path in paths:
+        t0 = time.perf_counter()
+        table, meta = run_stability_3d(p, motion, Stability(name), path)
+        wall = time.perf_counter() - t0
+        print(f"| {name} | {path} | {wall:.2f} | {np.mean(table['solve_ms']):.2f} | {np.max(table['solve_ms']):.1f} | "
+              f"{len(meta['failed_frames'])} |", flush=True)

@@ -1,0 +1,58 @@
+"""`fecontact recruit` (2D and 3D) and `fecontact study stability|coupling` end to end,
+with their one-line errors."""
+
+import json
+
+import numpy as np
+import pytest
+
+from fecontact.cli import main
+from fecontact.io import read_table
+
+
+def test_recruit_2d_and_3d(tmp_path, capsys):
+    assert main(["recruit", "--model", "2d", "--stability", "circle", "--from", "10", "--to", "170", "--step", "20",
+                 "--out", str(tmp_path / "a")]) == 0
+    t = read_table(tmp_path / "a" / "recruit.csv")
+    assert np.all(t["r_sc"] <= 0.5 + 1e-6) and np.all(t["success"] == 1)
+    # without stability, the 2D recruitment peaks near the algebraic model's 80.7 %BW
+    assert main(["recruit", "--model", "2d", "--from", "60", "--to", "100", "--step", "2", "--reserve-weight", "none",
+                 "--out", str(tmp_path / "b")]) == 0
+    assert read_table(tmp_path / "b" / "recruit.csv")["F_GH_BW"].max() == pytest.approx(0.84, abs=0.03)
+    assert main(["recruit", "--model", "3d", "--stability", "planar", "--movement", "fast", "--step", "0.05",
+                 "--out", str(tmp_path / "c")]) == 0
+    t = read_table(tmp_path / "c" / "recruit.csv")
+    meta = json.loads((tmp_path / "c" / "recruit.json").read_text())
+    assert meta["stability"] == "planar" and len(t["time_s"]) == meta["frames"]
+    assert main(["recruit", "--task", "posterior", "--stability", "curve", "--out", str(tmp_path / "d")]) == 0
+    assert (tmp_path / "d" / "recruit.png").exists()
+
+
+@pytest.mark.parametrize("argv, field", [
+    (["--stability", "square"], "--stability"), (["--u", "-1"], "--u"), (["--scale", "0"], "--scale"),
+    (["--reserve-weight", "lots"], "--reserve-weight"), (["--task", "jump"], "--task"),
+    (["--model", "2d", "--from", "200"], "--from"), (["--movement", "fast", "--task", "lateral"], "--movement")])
+def test_recruit_bad_input_is_one_line(tmp_path, capsys, argv, field):
+    assert main(["recruit", *argv, "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err
+    assert field in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "x").exists()
+
+
+def test_study_stability_quick(tmp_path, capsys):
+    assert main(["study", "stability", "--tasks", "posterior", "--no-sensitivity", "--every", "5",
+                 "--out", str(tmp_path / "s")]) == 0
+    t = read_table(tmp_path / "s" / "stability_summary.csv")
+    assert len(t["rmse_BW_pct"]) == 8 and np.all(np.isfinite(t["rmse_BW_pct"]))
+    assert (tmp_path / "s" / "direction_posterior.png").exists()
+    assert main(["study", "stability", "--tasks", "sideways", "--out", str(tmp_path / "t")]) == 2
+    assert "--tasks" in capsys.readouterr().err
+
+
+def test_study_coupling(tmp_path):
+    assert main(["study", "coupling", "--formulations", "planar", "--from", "30", "--to", "120", "--step", "30",
+                 "--out", str(tmp_path / "c")]) == 0
+    t = read_table(tmp_path / "c" / "coupling.csv")
+    assert np.all(t["converged"] == 1)
+    # the deformable contact follows the rigid prediction of the direction within a degree
+    assert np.max(np.abs(t["fe_contact_angle_deg"] - t["rigid_contact_angle_deg"])) < 1.0
