@@ -19,6 +19,7 @@ from .fe.loads_dof import NodalForces
 from .fe.points import PointSet
 from .fe.solver import MarchOptions, NewtonOptions, march, newton
 from .fe.truss import Truss
+from .geometry import cross
 from .materials import NeoHookean
 from .mesh import cartilage_mesh, node_set, tributary_lengths
 
@@ -393,7 +394,7 @@ def pulley(n_arc: int, tension=100.0, radius=20.0, wrap_deg=120.0):
     on_arc = n[n_span:n_span + n_arc]                           # the laid-out arc elements
     resultant = -contact.forces(st).sum(axis=0)                 # force of the chain on the circle
     last = st.x[pts[-1]] - st.x[pts[-2]]
-    arm = abs(np.cross(st.x[pts[-1]], last / np.linalg.norm(last)))  # distance of the free span
+    arm = abs(cross(st.x[pts[-1]], last / np.linalg.norm(last)))  # distance of the free span
     bisector = -d_start + pull(2.0)[0] / tension                # chain on circle: T (u_in + u_out)
     return on_arc, resultant, arm, bisector / np.linalg.norm(bisector)
 
@@ -414,7 +415,7 @@ def case_pulley():
                           np.linalg.norm(resultant), ref, 1e-2))
         res_errs.append(abs(np.linalg.norm(resultant) - ref) / ref)
         out.append(record("6 cable over pulley", f"{n} arc elements: resultant direction from the bisector (deg)",
-                          np.degrees(abs(np.arctan2(np.cross(bisector, resultant), bisector @ resultant))),
+                          np.degrees(abs(np.arctan2(cross(bisector, resultant), bisector @ resultant))),
                           0.0, 0.05, absolute=True))
     for name, e in (("moment-arm", errs), ("resultant", res_errs)):
         order = np.polyfit(np.log([8, 32, 128]), np.log(np.maximum(e, 1e-16)), 1)[0]

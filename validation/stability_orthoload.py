@@ -12,7 +12,8 @@ from pathlib import Path
 import numpy as np
 
 from fecontact.studies.stability_coupling import write_coupling
-from fecontact.studies.stability_study import write_study
+from fecontact.orthoload import subject_parameters
+from fecontact.studies.stability_study import run_study, write_study
 
 # seed 002, Results A (RMSE of the GH force magnitude, %BW, approximate as printed)
 PAPER = {("lateral", "point"): 100, ("posterior", "point"): 126, ("anterior", "point"): 91,
@@ -50,6 +51,14 @@ def main(out: Path) -> str:
     for r in sens + [r for r in base if r["formulation"] in ("planar", "curve", "polynomial")]:
         md.append(f"| {r['task']} | {r['formulation']} | {r['u']:g} | {r['scale']:g} | {r['rmse_BW_pct']:.1f} | "
                   f"{r['peak_BW_pct']:.0f} | {r['median_r_sc']:.2f} | {r['rotator_cuff_share']:.2f} |")
+    strong = run_study(sensitivity=False, params=subject_parameters().replace(stress_limit_N_cm2=80.0),
+                       formulations=("none", "point", "circle", "planar"))[0]
+    md += ["", "Muscle strength doubled (80 N/cm^2 instead of 40; not a fit, a test of the saturation "
+           "explanation):", "", "| task | formulation | RMSE (%BW) | peak / measured (%BW) | max reserve (N m) |",
+           "| --- | --- | --- | --- | --- |"]
+    for r in strong:
+        md.append(f"| {r['task']} | {r['formulation']} | {r['rmse_BW_pct']:.1f} | {r['peak_BW_pct']:.0f} / "
+                  f"{r['measured_peak_BW_pct']:.0f} | {r['max_reserve_Nm']:.2f} |")
     coupling = write_coupling(c_out, ["none", "point", "circle", "ellipse", "polynomial", "conditional", "planar",
                                       "curve"], np.arange(10.0, 171.0, 5.0))
     md += ["", "2D formulations driving the articular-contact model (10 to 170 deg, every 5):", "",

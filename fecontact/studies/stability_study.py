@@ -54,23 +54,25 @@ def compare(table: dict, meas, stability: Stability, body_weight_N: float) -> di
             "ms_per_frame": float(np.mean(table["solve_ms"]))}
 
 
-def variants(sensitivity: bool = True):
-    out = [Stability(name) for name in FORMULATIONS]
+def variants(sensitivity: bool = True, formulations=FORMULATIONS):
+    out = [Stability(name) for name in formulations]
     if sensitivity:
         out += [Stability(name).replace(**{field: value}) for name, field, value in SENSITIVITY]
     return out
 
 
-def run_study(tasks=tuple(TASKS), sensitivity: bool = True, on_run=None, every: int = 1):
+def run_study(tasks=tuple(TASKS), sensitivity: bool = True, on_run=None, every: int = 1, params=None,
+              formulations=FORMULATIONS):
     """(summary rows, {task: {label: table}}, {task: Measured}); ``every``: use every n-th
-    kinematic frame (quick looks; the published comparison uses every frame)."""
-    p = subject_parameters()
+    kinematic frame (quick looks; the published comparison uses every frame); ``params``:
+    the subject's 3D parameters (default: seed 000 scaled to S8R)."""
+    p = params or subject_parameters()
     rows, tables, meas_all = [], {}, {}
     for task in tasks:
         motion = task_motion(task, every)
         meas = measured(task, motion.t)
         meas_all[task], tables[task] = meas, {}
-        for st in variants(sensitivity):
+        for st in variants(sensitivity, formulations):
             t0 = time.perf_counter()
             table, _ = run_stability_3d(p, motion, st)
             wall = time.perf_counter() - t0
