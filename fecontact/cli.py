@@ -68,6 +68,19 @@ def _add_parameter_options(p: argparse.ArgumentParser) -> None:
                    help="override a muscle ratio r_K = F_K / F_MD (repeatable), e.g. --ratio SS=0.4")
 
 
+def _add_columns(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--columns", default="plane_elv,shoulder_elv,axial_rot", metavar="PLANE,ELEV,ROT",
+                   help="a motion file's columns (degrees) for the plane of elevation, the elevation "
+                   "(positive up) and the axial rotation (default: OpenSim's plane_elv,shoulder_elv,axial_rot)")
+
+
+def _columns(args) -> tuple[str, str, str]:
+    cols = tuple(c.strip() for c in args.columns.split(","))
+    if len(cols) != 3 or not all(cols):
+        raise InputError("--columns", f"{args.columns!r}: give three column names separated by commas")
+    return cols
+
+
 def _fe_parameters(args):
     """The [fe] table of the config file (defaults: fe_parameters.FEParameters)."""
     from .config import load_fe_parameters
@@ -179,6 +192,7 @@ def build_parser() -> argparse.ArgumentParser:
     rc.add_argument("--task", default=None, metavar="NAME", help="3d: Orthoload task lateral, anterior or posterior "
                     "(its kinematics, 2.4 kg dumbbell, 830 N subject)")
     rc.add_argument("--hand-mass", type=float, default=None, metavar="KG", help="handheld mass")
+    _add_columns(rc)
     rc.add_argument("--step", type=float, default=None, metavar="S|DEG", help="3d: time step of the paper's "
                     "movements (s, default 0.01); 2d: angle step (deg, default 1)")
     rc.add_argument("--from", dest="start", type=float, default=0.0, metavar="DEG", help="2d: first angle")
@@ -193,6 +207,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "direction, stability ratio, solve time), recruit3d.json and recruit3d.png.")
     r3.add_argument("--movement", default="slow", metavar="NAME|FILE", help="slow, rotation, fast, invivo or a file")
     r3.add_argument("--hand-mass", type=float, default=0.0, metavar="KG", help="handheld mass at 0.64 m")
+    _add_columns(r3)
     r3.add_argument("--step", type=float, default=0.01, metavar="S", help="time step of the paper's movements (s)")
     r3.add_argument("--config", metavar="FILE.toml", help="its [s4] table overrides seed 000 Table 1 "
                     "(scalars of Shoulder3DParameters and [s4.muscles.NAME] tables)")
@@ -219,7 +234,7 @@ def _cmd_recruit3d(args) -> int:
     if not (args.step > 0):
         raise InputError("--step", f"{args.step:g} s not allowed: the step must be > 0 s")
     if Path(args.movement).suffix.lower() in (".mot", ".csv"):
-        motion = read_motion(args.movement)
+        motion = read_motion(args.movement, columns=_columns(args))
     else:
         motion = paper_movement(args.movement, args.step)
     out = ensure_dir(prepare_output(args.out, ("recruit3d.csv", "recruit3d.json", "recruit3d.png"), args.force))
@@ -247,8 +262,10 @@ def _cmd_study(args) -> int:
         from .studies.stability_coupling import COUPLING_FILES, write_coupling
 
         names = [n for n in args.formulations.split(",") if n]
-        for n in names:
-            Stability(n)
+        bad = [n for n in names if n not in FORMULATIONS]
+        if bad or not names:
+            raise InputError("--formulations", f"{bad[0] if bad else args.formulations!r} is not one of "
+                             f"{', '.join(FORMULATIONS)}")
         out = ensure_dir(prepare_output(args.out, COUPLING_FILES, args.force))
         rows = write_coupling(out, names, angles, params, fe)
         print(f"{len(rows)} formulations coupled with the AC model; written to {out}")
@@ -319,7 +336,10 @@ def _cmd_recruit(args) -> int:
         params = load_parameters(args.config) if args.config else ShoulderParameters()
         if args.hand_mass is not None:
             params = params.replace(hand_mass_kg=args.hand_mass)
-        angles = sweep_angles(args.start, args.stop, args.step or 1.0)
+        for flag, value in (("--movement", args.movement), ("--motion", args.motion), ("--task", args.task)):
+            if value is not None:
+                raise InputError(flag, "only for --model 3d (the 2D model sweeps abduction: --from, --to, --step)")
+        angles = sweep_angles(args.start, args.stop, 1.0 if args.step is None else args.step)
         out = ensure_dir(prepare_output(args.out, files, args.force))
         t0 = time.perf_counter()
         table, frames = recruit_2d(params, angles, st, path=args.path)
@@ -345,9 +365,9 @@ def _cmd_recruit(args) -> int:
             name = args.motion or args.movement or "slow"
             p = base
             if Path(name).suffix.lower() in (".mot", ".csv"):
-                motion = read_motion(name)
+                motion = read_motion(name, columns=_columns(args), field="--motion" if args.motion else "--movement")
             else:
-                step = args.step or 0.01
+                step = 0.01 if args.step is None else args.step
                 if not step > 0:
                     raise InputError("--step", f"{step:g} s not allowed: the step must be > 0 s")
                 motion = paper_movement(name, step)

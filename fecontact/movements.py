@@ -66,7 +66,8 @@ def minimum_jerk(step: float, up: float = 3.0, top_deg: float = 150.0) -> Motion
                   np.column_stack([z, amp * sdd, z]))
 
 
-def read_motion(path, columns=("plane_elv", "shoulder_elv", "axial_rot"), every: int = 1) -> Motion:
+def read_motion(path, columns=("plane_elv", "shoulder_elv", "axial_rot"), every: int = 1,
+                field: str = "--movement") -> Motion:
     """A motion from an OpenSim .mot (header up to 'endheader') or a CSV with a header row.
     ``columns`` name the plane of elevation, the elevation and the axial rotation (degrees;
     OpenSim's positive elevation is theta < 0 here). Velocities and accelerations by
@@ -75,7 +76,7 @@ def read_motion(path, columns=("plane_elv", "shoulder_elv", "axial_rot"), every:
     try:
         text = path.read_text().splitlines()
     except OSError as err:
-        raise InputError("--movement", f"{path}: cannot be read ({err.strerror})") from None
+        raise InputError(field, f"{path}: cannot be read ({err.strerror})") from None
     start = 0
     for k, line in enumerate(text):
         if line.strip().lower() == "endheader":
@@ -84,7 +85,7 @@ def read_motion(path, columns=("plane_elv", "shoulder_elv", "axial_rot"), every:
     sep = "," if path.suffix.lower() == ".csv" else None
     header = text[start].replace(",", " ").split() if sep else text[start].split()
     if "time" not in header:
-        raise InputError("--movement", f"{path}: no 'time' column (found {', '.join(header[:6])}...)")
+        raise InputError(field, f"{path}: no 'time' column (found {', '.join(header[:6])}...)")
     missing = [c for c in columns if c not in header]
     if missing:
         raise InputError("--columns", f"{path}: no column {missing[0]!r}; found {', '.join(header)}")
@@ -92,11 +93,11 @@ def read_motion(path, columns=("plane_elv", "shoulder_elv", "axial_rot"), every:
         data = np.array([[float(v) for v in (row.split(",") if sep else row.split())]
                          for row in text[start + 1:] if row.strip()])
     except ValueError as err:
-        raise InputError("--movement", f"{path}: not numeric data ({err})") from None
+        raise InputError(field, f"{path}: not numeric data ({err})") from None
     data = data[::every]
     t = data[:, header.index("time")]
     if len(t) < 3 or np.any(np.diff(t) <= 0):
-        raise InputError("--movement", f"{path}: time must increase over at least 3 rows")
+        raise InputError(field, f"{path}: time must increase over at least 3 rows")
     deg = np.column_stack([data[:, header.index(c)] for c in columns])
     q = np.radians(deg) * np.array([1.0, -1.0, 1.0])
     qd = np.gradient(q, t, axis=0, edge_order=2)

@@ -31,12 +31,24 @@ def test_recruit_2d_and_3d(tmp_path, capsys):
 @pytest.mark.parametrize("argv, field", [
     (["--stability", "square"], "--stability"), (["--u", "-1"], "--u"), (["--scale", "0"], "--scale"),
     (["--reserve-weight", "lots"], "--reserve-weight"), (["--task", "jump"], "--task"),
-    (["--model", "2d", "--from", "200"], "--from"), (["--movement", "fast", "--task", "lateral"], "--movement")])
+    (["--model", "2d", "--from", "200"], "--from"), (["--movement", "fast", "--task", "lateral"], "--movement"),
+    (["--model", "2d", "--task", "lateral"], "--task"), (["--model", "2d", "--step", "0"], "--step"),
+    (["--motion", "/no/such.mot"], "--motion"), (["--columns", "a,b"], "--columns")])
 def test_recruit_bad_input_is_one_line(tmp_path, capsys, argv, field):
     assert main(["recruit", *argv, "--out", str(tmp_path / "x")]) == 2
     err = capsys.readouterr().err
     assert field in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "x").exists()
+
+
+def test_recruit_reads_named_columns(tmp_path, capsys):
+    path = tmp_path / "m.csv"
+    path.write_text("time,pe,el,ar\n" + "\n".join(f"{0.05 * k},0,{3.0 * k},0" for k in range(20)) + "\n")
+    assert main(["recruit", "--motion", str(path), "--out", str(tmp_path / "a")]) == 2
+    assert "no column 'plane_elv'" in capsys.readouterr().err
+    assert main(["recruit", "--motion", str(path), "--columns", "pe,el,ar", "--out", str(tmp_path / "b")]) == 0
+    t = read_table(tmp_path / "b" / "recruit.csv")
+    assert np.allclose(-t["theta_deg"], 3.0 * np.arange(20))
 
 
 def test_study_stability_quick(tmp_path, capsys):
@@ -47,6 +59,8 @@ def test_study_stability_quick(tmp_path, capsys):
     assert (tmp_path / "s" / "direction_posterior.png").exists()
     assert main(["study", "stability", "--tasks", "sideways", "--out", str(tmp_path / "t")]) == 2
     assert "--tasks" in capsys.readouterr().err
+    assert main(["study", "coupling", "--formulations", "cube", "--out", str(tmp_path / "u")]) == 2
+    assert "--formulations" in capsys.readouterr().err
 
 
 def test_study_coupling(tmp_path):
