@@ -233,8 +233,9 @@ def _cmd_recruit3d(args) -> int:
         raise InputError("--hand-mass", err.problem) from None
     if not (args.step > 0):
         raise InputError("--step", f"{args.step:g} s not allowed: the step must be > 0 s")
+    cols = _columns(args)
     if Path(args.movement).suffix.lower() in (".mot", ".csv"):
-        motion = read_motion(args.movement, columns=_columns(args))
+        motion = read_motion(args.movement, columns=cols)
     else:
         motion = paper_movement(args.movement, args.step)
     out = ensure_dir(prepare_output(args.out, ("recruit3d.csv", "recruit3d.json", "recruit3d.png"), args.force))
@@ -353,6 +354,7 @@ def _cmd_recruit(args) -> int:
         from .parameters3d import Shoulder3DParameters
         from .studies.stability_run import run_stability_3d
 
+        cols = _columns(args)
         given = [a for a in (args.movement, args.motion, args.task) if a is not None]
         if len(given) > 1:
             raise InputError("--movement", "give one of --movement, --motion, --task")
@@ -365,7 +367,7 @@ def _cmd_recruit(args) -> int:
             name = args.motion or args.movement or "slow"
             p = base
             if Path(name).suffix.lower() in (".mot", ".csv"):
-                motion = read_motion(name, columns=_columns(args), field="--motion" if args.motion else "--movement")
+                motion = read_motion(name, columns=cols, field="--motion" if args.motion else "--movement")
             else:
                 step = 0.01 if args.step is None else args.step
                 if not step > 0:
