@@ -36,12 +36,18 @@ def contact_angle_deg(f_gh):
     return np.degrees(np.arctan2(-f[..., 1], f[..., 0]))
 
 
+def shear_ratio(compression, shear):
+    """|shear| / compression, shear (..., d); inf where the joint is not compressed."""
+    c = np.asarray(compression, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.linalg.norm(np.asarray(shear, dtype=float), axis=-1) / c
+    return np.where(c > 0.0, r, np.inf)
+
+
 def stability_ratio(f_gh):
     """Shear over compression, |F_y| / F_x (inf where the joint is not compressed)."""
     f = np.asarray(f_gh, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        r = np.abs(f[..., 1]) / f[..., 0]
-    return np.where(f[..., 0] > 0.0, r, np.inf)
+    return shear_ratio(f[..., 0], f[..., 1:2])
 
 
 def gh_columns(f_gh, body_weight_N: float) -> dict[str, np.ndarray]:

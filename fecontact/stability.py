@@ -76,6 +76,14 @@ class Stability:
         return dataclasses.replace(self, **changes)
 
 
+def glenoid_split(force_on_humerus, glenoid):
+    """(compression c, shear v) of the force the humerus applies to the glenoid, from the
+    force on the humerus (..., k) and the glenoid frame (..., d + 1, k; rows: the shear axes,
+    then the outward normal). Broadcasts; c (...), v (..., d)."""
+    f, g = np.asarray(force_on_humerus, dtype=float), np.asarray(glenoid, dtype=float)
+    return np.einsum("...i,...i->...", f, g[..., -1, :]), -np.einsum("...ij,...j->...i", g[..., :-1, :], f)
+
+
 def polynomial_limit(beta_deg):
     """L(beta) as a fraction, and dL/dbeta per degree."""
     b = np.mod(np.asarray(beta_deg, dtype=float), 360.0)

@@ -31,7 +31,9 @@ import scipy.sparse as sp
 from scipy.optimize import minimize, minimize_scalar
 
 from ..parameters import MUSCLES
-from ..stability import PERIMETERS, Stability, curve_tan2, direction_angle_deg, inside, polynomial_limit
+from ..results import shear_ratio
+from ..stability import (PERIMETERS, Stability, curve_tan2, direction_angle_deg, glenoid_split, inside,
+                         polynomial_limit)
 
 R_SC_MAX = 20.0
 """Upper end of the penalty scan: beyond it u r^2 outweighs any muscle cost (<= 6 + reserves)."""
@@ -55,9 +57,13 @@ class FrameProblem:
     def from_reaction(cls, W, Q, fmax, r0, D, glenoid):
         """From the reaction on the humerus r0 - F @ D (D: (m, d+1) lines of action) and the
         glenoid frame ``glenoid`` (rows: shear axes..., outward normal)."""
-        n, shear = glenoid[-1], glenoid[:-1]
-        return cls(np.asarray(W, float), np.asarray(Q, float), np.asarray(fmax, float), float(r0 @ n), -(D @ n),
-                   -(shear @ r0), shear @ D.T)
+        c0, v0 = glenoid_split(r0, glenoid)
+        c_d, v_d = glenoid_split(D, glenoid)               # per muscle; the reaction is r0 - F @ D
+        return cls(np.asarray(W, float), np.asarray(Q, float), np.asarray(fmax, float), float(c0), -c_d, v0, -v_d.T)
+
+    def glenoid_force(self, F):
+        """(compression, shear) on the glenoid for muscle forces F."""
+        return self.c0 + self.Cc @ F, self.v0 + self.V @ F
 
     @property
     def m(self) -> int:
@@ -86,7 +92,7 @@ class StabilityFrame:
 
     @property
     def r_sc(self) -> float:
-        return float(np.linalg.norm(self.shear) / self.compression) if self.compression > 0 else np.inf
+        return float(shear_ratio(self.compression, self.shear))
 
 
 def _cost(prob: FrameProblem, s: Stability):
@@ -207,9 +213,7 @@ def solve_convex(prob: FrameProblem, s: Stability, two_d: bool = False) -> tuple
 
 
 def _ratio(prob: FrameProblem, x):
-    F = x[:prob.m]
-    c = prob.c0 + prob.Cc @ F
-    return float(np.linalg.norm(prob.v0 + prob.V @ F) / c) if c > 0 else np.inf
+    return float(shear_ratio(*prob.glenoid_force(x[:prob.m])))
 
 
 # ---------------------------------------------------------------- nonlinear path (SLSQP)
@@ -222,8 +226,7 @@ def _nonlinear_problem(prob: FrameProblem, s: Stability, branch: str):
     eps = 1e-6 * max(prob.fmax.max(), 1.0)
 
     def cv(x):
-        F = x[:m]
-        return prob.c0 + prob.Cc @ F, prob.v0 + prob.V @ F
+        return prob.glenoid_force(x[:m])
 
     def lift(gc, gv):
         """Gradient in x from gradients in c (scalar) and v (d,)."""
@@ -382,8 +385,8 @@ def solve_frame(prob: FrameProblem, s: Stability, previous=None, path: str = "au
                               f"infeasible or unsolved: {status}", np.nan, np.nan,
                               np.full(prob.V.shape[0], np.nan), elapsed, used, it)
     F = x[:m]
-    return StabilityFrame(x, F, x[m:], True, status, objective(prob, s, x), float(prob.c0 + prob.Cc @ F),
-                          prob.v0 + prob.V @ F, elapsed, used, it)
+    c, v = prob.glenoid_force(F)
+    return StabilityFrame(x, F, x[m:], True, status, objective(prob, s, x), float(c), v, elapsed, used, it)
 
 
 def frame_columns(frames, forces) -> dict:

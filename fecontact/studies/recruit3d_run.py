@@ -12,25 +12,22 @@ from ..models.recruitment3d import arm_state, recruit_state
 from ..movements import Motion
 from ..parameters import MUSCLES
 from ..parameters3d import Shoulder3DParameters
-
-
-def glenoid_components(reaction, glenoid):
-    """(compression, superior, anterior) of the force the humerus applies to the glenoid,
-    (...) each, from the reaction on the humerus: the compression is along the inward
-    normal (positive: the joint is compressed); the direction on the glenoid plane is
-    (superior, anterior) / compression."""
-    dot = lambda k: np.einsum("...i,...i->...", reaction, glenoid[..., k, :])  # noqa: E731
-    return dot(2), -dot(0), -dot(1)
+from ..results import shear_ratio
+from ..stability import glenoid_split
 
 
 def reaction_columns(reaction, glenoid, body_weight_N) -> dict:
-    comp, sup, ant = glenoid_components(reaction, glenoid)
+    """The reaction on the humerus in thorax axes, and the force on the glenoid split into
+    compression and (superior, anterior) shear; direction on the glenoid plane = shear /
+    compression."""
+    comp, shear = glenoid_split(reaction, glenoid)
+    sup, ant = shear[:, 0], shear[:, 1]
     with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = np.where(comp > 0, np.hypot(sup, ant) / comp, np.inf)
         return {"R_x_N": reaction[:, 0], "R_y_N": reaction[:, 1], "R_z_N": reaction[:, 2],
                 "R_N": np.linalg.norm(reaction, axis=1), "R_BW": np.linalg.norm(reaction, axis=1) / body_weight_N,
                 "R_compression_N": comp, "R_superior_N": -sup, "R_anterior_N": -ant,
-                "glenoid_si": sup / comp, "glenoid_ap": ant / comp, "stability_ratio": ratio}
+                "glenoid_si": sup / comp, "glenoid_ap": ant / comp,
+                "stability_ratio": shear_ratio(comp, shear)}
 
 
 def motion_columns(p: Shoulder3DParameters, motion: Motion, s, forces, reaction) -> dict:
