@@ -37,7 +37,9 @@ from ..stability import (PERIMETERS, Stability, curve_tan2, direction_angle_deg,
 
 R_SC_MAX = 20.0
 """Upper end of the penalty scan: beyond it u r^2 outweighs any muscle cost (<= 6 + reserves)."""
-CONVEX_PATH = ("none", "point", "circle", "ellipse", "polynomial2d", "planar", "conditional")
+CONVEX_PATH = ("none", "point", "circle", "ellipse", "planar", "conditional")   # and the 2D polynomial
+POLYNOMIAL_MIN = float(polynomial_limit(np.arange(360.0))[0].min())
+"""The largest circle inside the polynomial perimeter (scale 1): a feasible warm start."""
 
 
 @dataclass
@@ -163,26 +165,31 @@ def _cone_program(prob: FrameProblem, s: Stability, cone: str, limit: float | No
 def _penalty_scan(prob: FrameProblem, s: Stability, t_lo: float, t_hi: float):
     """min over t in [t_lo, t_hi] of [min J subject to r_sc <= t] + u t^2."""
     P, _ = _cost(prob, s)
-    calls = [0]
+    solved = {}                                    # t -> (value, x): every cone program once
+    calls = 0
 
     def g(t):
-        x, _, it = _cone_program(prob, s, "circle", limit=max(t, 1e-9))
-        calls[0] += it
-        return (np.inf, None) if x is None else (_muscle_cost(x, P) + s.u * t * t, x)
+        nonlocal calls
+        t = float(t)
+        if t not in solved:
+            x, _, it = _cone_program(prob, s, "circle", limit=max(t, 1e-9))
+            calls += it
+            solved[t] = (np.inf, None) if x is None else (_muscle_cost(x, P) + s.u * t * t, x)
+        return solved[t][0]
 
     grid = np.linspace(t_lo, t_hi, 13)
-    vals = [g(t)[0] for t in grid]
+    vals = [g(t) for t in grid]
     j = int(np.argmin(vals))
     lo, hi = grid[max(j - 1, 0)], grid[min(j + 1, len(grid) - 1)]
-    res = minimize_scalar(lambda t: g(t)[0], bounds=(lo, hi), method="bounded", options={"xatol": 1e-7})
-    t_best = res.x if res.fun <= vals[j] else grid[j]
-    val, x = g(t_best)
-    return x, val, calls[0]
+    res = minimize_scalar(g, bounds=(lo, hi), method="bounded", options={"xatol": 1e-7})
+    t_best = float(res.x) if res.fun <= vals[j] else float(grid[j])
+    g(t_best)                                      # already solved: a look-up
+    val, x = solved[t_best]
+    return x, val, calls
 
 
 def solve_convex(prob: FrameProblem, s: Stability, two_d: bool = False) -> tuple[np.ndarray | None, str, int]:
     """(x, status, interior-point iterations) on the convex path."""
-    P, _ = _cost(prob, s)
     name = s.name
     if name in ("none", "point"):
         return _cone_program(prob, s, name)
@@ -201,10 +208,10 @@ def solve_convex(prob: FrameProblem, s: Stability, two_d: bool = False) -> tuple
         if name == "planar":
             x, _, it = _penalty_scan(prob, s, 0.0, max(r0, 1e-6))
             return x, "solved (penalty scan)", it0 + it
-        xc, status, itc = _cone_program(prob, s, "circle", limit=lim)
         if r0 <= lim:                           # the penalty never triggers
             return x0, "solved (inside the perimeter)", it0
-        best, best_val = xc, (_muscle_cost(xc, P) if xc is not None else np.inf)
+        xc, status, itc = _cone_program(prob, s, "circle", limit=lim)
+        best, best_val = xc, (_muscle_cost(xc, _cost(prob, s)[0]) if xc is not None else np.inf)
         xp, val, it = _penalty_scan(prob, s, lim, r0)
         if xp is not None and _ratio(prob, xp) >= lim * (1 - 1e-9) and val < best_val:
             best = xp
@@ -369,11 +376,10 @@ def solve_frame(prob: FrameProblem, s: Stability, previous=None, path: str = "au
     else:
         # warm start from the previous frame; without one (or if it fails), from the
         # formulation's convex neighbours (the polynomial's: the largest circle inside it)
-        inner = s.replace(name="circle", circle_limit=float(polynomial_limit(np.arange(360.0))[0].min()))
-        neighbours = {"polynomial": [inner], "curve": [s.replace(name="none"), s.replace(name="point")]}.get(
-            s.name, [s.replace(name="none")])
         x, status, it = (None, "", 0) if previous is None else solve_nonlinear(prob, s, [previous])
         if x is None:
+            neighbours = {"polynomial": [s.replace(name="circle", circle_limit=POLYNOMIAL_MIN)],
+                          "curve": [s.replace(name="none"), s.replace(name="point")]}.get(s.name, [s.replace(name="none")])
             x, status, it2 = solve_nonlinear(prob, s, [solve_convex(prob, nb)[0] for nb in neighbours])
             it += it2
         used = "nonlinear"
