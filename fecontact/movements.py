@@ -66,12 +66,24 @@ def minimum_jerk(step: float, up: float = 3.0, top_deg: float = 150.0) -> Motion
                   np.column_stack([z, amp * sdd, z]))
 
 
+def from_angles(name: str, t, q, scapula=None) -> Motion:
+    """A motion from sampled angles q (n, 3) in radians: velocities and accelerations by
+    second-order finite differences in time."""
+    qd = np.gradient(q, t, axis=0, edge_order=2)
+    return Motion(name, t, q, qd, np.gradient(qd, t, axis=0, edge_order=2), scapula)
+
+
 def read_motion(path, columns=("plane_elv", "shoulder_elv", "axial_rot"), every: int = 1,
                 field: str = "--movement") -> Motion:
     """A motion from an OpenSim .mot (header up to 'endheader') or a CSV with a header row.
     ``columns`` name the plane of elevation, the elevation and the axial rotation (degrees;
-    OpenSim's positive elevation is theta < 0 here). Velocities and accelerations by
-    second-order finite differences in time."""
+    OpenSim's positive elevation is theta < 0 here)."""
+    t, deg = read_angles(path, columns, every, field)
+    return from_angles(Path(path).stem, t, np.radians(deg) * np.array([1.0, -1.0, 1.0]))
+
+
+def read_angles(path, columns, every: int = 1, field: str = "--movement") -> tuple[np.ndarray, np.ndarray]:
+    """(time s, the named columns (n, len(columns)) as written) of a .mot or CSV file."""
     path = Path(path)
     try:
         text = path.read_text().splitlines()
@@ -98,8 +110,4 @@ def read_motion(path, columns=("plane_elv", "shoulder_elv", "axial_rot"), every:
     t = data[:, header.index("time")]
     if len(t) < 3 or np.any(np.diff(t) <= 0):
         raise InputError(field, f"{path}: time must increase over at least 3 rows")
-    deg = np.column_stack([data[:, header.index(c)] for c in columns])
-    q = np.radians(deg) * np.array([1.0, -1.0, 1.0])
-    qd = np.gradient(q, t, axis=0, edge_order=2)
-    qdd = np.gradient(qd, t, axis=0, edge_order=2)
-    return Motion(path.stem, t, q, qd, qdd)
+    return t, np.column_stack([data[:, header.index(c)] for c in columns])

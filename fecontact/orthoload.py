@@ -35,7 +35,7 @@ import numpy as np
 from scipy.signal import butter, filtfilt
 
 from .errors import InputError
-from .movements import Motion, read_motion
+from .movements import Motion, from_angles, read_angles
 from .parameters3d import Shoulder3DParameters
 
 BODY_WEIGHT_N = 830.0
@@ -92,20 +92,17 @@ def lowpass(t, x, cutoff_hz: float = LOWPASS_HZ):
 def task_motion(task: str, every: int = 1) -> Motion:
     """The task's motion (every ``every``-th frame, after filtering and differentiation)."""
     stem, duration = _task(task)
-    raw = read_motion(data_dir() / f"{stem}_ik.mot", columns=("plane_elv", "shoulder_elv", "axial_rot"))
-    up = read_motion(data_dir() / f"{stem}_ik.mot", columns=("scapula_upward_rot", "shoulder_elv", "axial_rot")).q[:, 0]
-    keep = raw.t <= duration + 1e-9
-    t = raw.t[keep]
-    # raw.q = (plane_elv, -shoulder_elv, axial_rot) in rad
-    # elevations from the starting posture (arm by the side: the model's reference)
-    gh = raw.q[keep, 1] - raw.q[0, 1]
-    st = -(up[keep] - up[0])
-    q = lowpass(t, np.column_stack([raw.q[keep, 0], gh + st, raw.q[keep, 2]]))
-    scap = lowpass(t, st)
-    qd = np.gradient(q, t, axis=0, edge_order=2)
-    qdd = np.gradient(qd, t, axis=0, edge_order=2)
+    t, deg = read_angles(data_dir() / f"{stem}_ik.mot", ("plane_elv", "shoulder_elv", "axial_rot",
+                                                         "scapula_upward_rot"))
+    keep = t <= duration + 1e-9
+    t, a = t[keep], np.radians(deg[keep])
+    # elevations from the starting posture (arm by the side: the model's reference); theta < 0 elevates
+    gh = -(a[:, 1] - a[0, 1])
+    st = -(a[:, 3] - a[0, 3])
+    q = lowpass(t, np.column_stack([a[:, 0], gh + st, a[:, 2]]))
+    m = from_angles(f"orthoload-{task}", t, q, scapula=lowpass(t, st))
     k = slice(None, None, int(every))
-    return Motion(f"orthoload-{task}", t[k], q[k], qd[k], qdd[k], scapula=scap[k])
+    return Motion(m.name, m.t[k], m.q[k], m.qdot[k], m.qddot[k], scapula=m.scapula[k])
 
 
 def measured(task: str, at_t=None) -> Measured:

@@ -84,9 +84,9 @@ def arm_state(p: Shoulder3DParameters, q, qdot, qddot, scapula=None) -> ArmState
     B = np.swapaxes(np.cross(pts, d), -1, -2)                              # (n, 3, 6)
     W = np.swapaxes(jacobian(q), -1, -2) @ B
     g = np.array([0.0, 0.0, -p.gravity_m_s2])
-    rest = (p.arm_mass_kg * point_acceleration(q, qdot, qddot, p.arm_com_m)
-            + p.hand_mass_kg * point_acceleration(q, qdot, qddot, p.hand_distance_m)
-            - (p.arm_mass_kg + p.hand_mass_kg) * g)
+    # m a of arm and hand: a point's acceleration is linear in its distance on the axis
+    first_moment = p.arm_mass_kg * p.arm_com_m + p.hand_mass_kg * p.hand_distance_m
+    rest = point_acceleration(q, qdot, qddot, first_moment) - (p.arm_mass_kg + p.hand_mass_kg) * g
     return ArmState(generalized_force(p, q, qdot, qddot), W, pts, d, wrapped, rest, glenoid_frame(p, q[:, 1], sc))
 
 
