@@ -30,19 +30,29 @@ def _save(fig, path) -> None:
     tmp.replace(path)
 
 
+def muscles_and_joint(ax, ax_joint, x, muscle_curves, joint_pct_bw, x_label: str, force_label: str,
+                      joint_label: str, styles=("-",) * 6) -> None:
+    """The two panels every model's figure shares: each muscle's curve (``muscle_curves``:
+    name -> values) and the joint force (%BW) against ``x``."""
+    for m, ls in zip(MUSCLES, styles):
+        ax.plot(x, muscle_curves[m], ls, label=m)
+    ax.set(xlabel=x_label, ylabel=force_label)
+    ax.legend(ncol=2, fontsize=8)
+    ax_joint.plot(x, joint_pct_bw, color="k")
+    ax_joint.set(xlabel=x_label, ylabel=joint_label)
+    for axis in (ax, ax_joint):
+        axis.grid(alpha=0.3)
+
+
 def plot_forces(table: dict, path, title: str = "") -> None:
     """Muscle forces (N, left) and F_GH (%BW, right) against abduction."""
     fig, (ax, ax_gh) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     a = table["alpha_deg"]
-    styles = ["-", "-", "-", "--", ":", "-."]  # SS, SC, IS share a ratio by default
-    for m, ls in zip(MUSCLES, styles):
-        ax.plot(a, table[f"F_{m}_N"], ls, label=m)
-    ax.set(xlabel="abduction alpha (deg)", ylabel="muscle force (N)", xlim=(a.min(), a.max()))
-    ax.legend(ncol=2, fontsize=8)
-    ax_gh.plot(a, 100.0 * table["F_GH_BW"], color="k")
-    ax_gh.set(xlabel="abduction alpha (deg)", ylabel="F_GH (%BW)", xlim=(a.min(), a.max()))
+    muscles_and_joint(ax, ax_gh, a, {m: table[f"F_{m}_N"] for m in MUSCLES}, 100.0 * table["F_GH_BW"],
+                      "abduction alpha (deg)", "muscle force (N)", "F_GH (%BW)",
+                      styles=["-", "-", "-", "--", ":", "-."])  # SS, SC, IS share a ratio by default
     for axis in (ax, ax_gh):
-        axis.grid(alpha=0.3)
+        axis.set(xlim=(a.min(), a.max()))
     if title:
         fig.suptitle(title)
     _save(fig, path)
@@ -172,15 +182,8 @@ def plot_pressure_profiles(profiles: dict, arc_mm, path) -> None:
 def plot_recruit3d(table: dict, path, title: str = "") -> None:
     """Seed 000 Fig. 4 style: muscle forces (% Fmax) and joint reaction (%BW) against elevation."""
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
-    elev = -table["theta_deg"]
-    for m in MUSCLES:
-        ax.plot(elev, table[f"F_{m}_pct_Fmax"], label=m)
-    ax.set(xlabel="elevation (deg)", ylabel="muscle force (% Fmax)")
-    ax.legend(fontsize=8, ncol=2)
-    ax2.plot(elev, 100 * table["R_BW"], "k-")
-    ax2.set(xlabel="elevation (deg)", ylabel="joint reaction (%BW)")
-    for a in (ax, ax2):
-        a.grid(alpha=0.3)
+    muscles_and_joint(ax, ax2, -table["theta_deg"], {m: table[f"F_{m}_pct_Fmax"] for m in MUSCLES},
+                      100 * table["R_BW"], "elevation (deg)", "muscle force (% Fmax)", "joint reaction (%BW)")
     if title:
         fig.suptitle(title)
     _save(fig, path)

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from .parameters import MUSCLES
-from .plotting import _save, plt
+from .plotting import _save, muscles_and_joint, plt
 from .stability import FORMULATIONS, Stability, perimeter_limit
 
 COLORS = dict(zip(FORMULATIONS, plt.get_cmap("tab10").colors))
@@ -106,21 +106,16 @@ def plot_recruit(table: dict, path, title: str, x_key: str, x_label: str, distan
     """One recruitment run: muscle forces, GH force (%BW), direction on the glenoid plane."""
     fig, axes = plt.subplots(1, 3, figsize=(15, 4), constrained_layout=True)
     x = table[x_key]
-    for m in MUSCLES:
-        axes[0].plot(x, table[f"F_{m}_N"], label=m)
-    axes[0].set(xlabel=x_label, ylabel="muscle force (N)")
-    axes[0].legend(fontsize=8, ncol=2)
     bw = table["F_GH_BW"] if "F_GH_BW" in table else table["R_BW"]
-    axes[1].plot(x, 100 * bw, "k-")
-    axes[1].set(xlabel=x_label, ylabel="GH force (%BW)")
+    muscles_and_joint(axes[0], axes[1], x, {m: table[f"F_{m}_N"] for m in MUSCLES}, 100 * bw, x_label,
+                      "muscle force (N)", "GH force (%BW)")
     ap = table.get("direction_ap", np.zeros_like(x))
     axes[2].plot(distance_mm * ap, distance_mm * table["direction_si"], "-o", ms=2)
     draw_perimeters(axes[2], distance_mm)
     axes[2].set(xlabel="anterior (mm)", ylabel="superior (mm)", xlim=(-40, 40), ylim=(-40, 40))
     axes[2].set_aspect("equal")
     axes[2].legend(fontsize=7)
-    for a in axes:
-        a.grid(alpha=0.3)
+    axes[2].grid(alpha=0.3)
     fig.suptitle(title)
     _save(fig, path)
 

@@ -73,15 +73,13 @@ def write_coupling(out, names, angles, params=None, fe=None, echo=print) -> list
                if ok.any() else np.nan, "wall_s": info["wall_s"]}
         rows.append(row)
         curves[name] = (rigid, table, idx)
-        for a, j in zip(info["angles"], range(len(info["angles"]))):
-            long["formulation"].append(k)
-            long["alpha_deg"].append(a)
-            long["rigid_contact_angle_deg"].append(rigid["contact_angle_deg"][idx[j]])
-            long["fe_contact_angle_deg"].append(table["contact_angle_deg"][j])
-            long["translation_mm"].append(table["translation_mm"][j])
-            long["rigid_F_GH_N"].append(rigid["F_GH_N"][idx[j]])
-            long["fe_F_GH_N"].append(table["F_GH_N"][j])
-            long["converged"].append(table["converged"][j])
+        columns = {"formulation": np.full(len(idx), k), "alpha_deg": info["angles"],
+                   "rigid_contact_angle_deg": rigid["contact_angle_deg"][idx],
+                   "fe_contact_angle_deg": table["contact_angle_deg"], "translation_mm": table["translation_mm"],
+                   "rigid_F_GH_N": rigid["F_GH_N"][idx], "fe_F_GH_N": table["F_GH_N"],
+                   "converged": table["converged"]}
+        for key, values in columns.items():
+            long[key].extend(values)
         echo(f"{name:11s} {row['converged']}/{row['angles']} angles, contact angle FE - rigid up to "
              f"{row['max_abs_contact_angle_difference_deg']:.2f} deg, |translation| up to {row['max_abs_translation_mm']:.2f} mm"
              + ("" if info["success"] else f" ({info['message'][:100]})"))
