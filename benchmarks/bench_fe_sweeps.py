@@ -11,7 +11,7 @@ import time
 import numpy as np
 
 from fecontact import ShoulderParameters
-from fecontact.models.shoulder_fe import ShoulderFE
+from fecontact.shoulder2d.fe_model import ShoulderFE
 
 P = ShoulderParameters()
 for label, head, angles in (("BS, 1 deg output", "pinned", np.arange(0.0, 181.0, 1.0)),

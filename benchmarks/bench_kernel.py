@@ -11,7 +11,7 @@ import numpy as np
 import scipy.sparse.linalg as spla
 
 from fecontact.fe.solver import NewtonOptions, march
-from fecontact.verification import cartilage_indentation, touching_start
+from fecontact.studies.verification import cartilage_indentation, touching_start
 
 rows = []
 for h in (0.7, 0.35, 0.175, 0.0875):

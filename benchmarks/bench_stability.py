@@ -8,9 +8,9 @@ import time
 
 import numpy as np
 
-from fecontact.orthoload import subject_parameters, task_motion
-from fecontact.stability import FORMULATIONS, Stability
-from fecontact.studies.stability_run import run_stability_3d
+from fecontact.shoulder3d.orthoload import subject_parameters, task_motion
+from fecontact.stability.formulations import FORMULATIONS, Stability
+from fecontact.studies.stability3d import run_stability_3d
 
 p = subject_parameters()
 motion = task_motion("lateral")

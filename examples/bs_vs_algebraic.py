@@ -5,7 +5,7 @@ Run: python examples/bs_vs_algebraic.py"""
 import numpy as np
 
 from fecontact import ShoulderParameters, solve_algebraic
-from fecontact.models.shoulder_fe import ShoulderFE
+from fecontact.shoulder2d.fe_model import ShoulderFE
 
 p = ShoulderParameters()
 angles = np.array([30.0, 75.0, 78.0, 100.0, 104.0, 150.0])

@@ -4,7 +4,7 @@ abduction, healthy and with a massive rotator-cuff tear. Run: python examples/hu
 import numpy as np
 
 from fecontact import ShoulderParameters
-from fecontact.models.shoulder_fe import ShoulderFE
+from fecontact.shoulder2d.fe_model import ShoulderFE
 
 angles = np.array([10.0, 30.0, 60.0, 90.0, 120.0, 150.0])
 for label, p in (("healthy", ShoulderParameters()),

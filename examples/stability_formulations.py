@@ -4,9 +4,9 @@ points on the glenoid. Run: python examples/stability_formulations.py"""
 
 import numpy as np
 
-from fecontact.orthoload import measured, subject_parameters, task_motion
-from fecontact.stability import Stability
-from fecontact.studies.stability_run import run_stability_3d
+from fecontact.shoulder3d.orthoload import measured, subject_parameters, task_motion
+from fecontact.stability.formulations import Stability
+from fecontact.studies.stability3d import run_stability_3d
 
 p = subject_parameters()                       # 830 N subject, arm scaled, dumbbell at the hand
 motion = task_motion("lateral", every=2)       # every other frame of the 50 Hz kinematics

@@ -6,7 +6,7 @@ quadrilaterals, boundaries tagged articular / bone / superior_rim / inferior_rim
 
 from pathlib import Path
 
-from fecontact.mesh import cartilage_mesh, load_mesh, save_mesh
+from fecontact.shoulder2d.mesh import cartilage_mesh, load_mesh, save_mesh
 
 HERE = Path(__file__).parent
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fecontact import ShoulderParameters, solve_algebraic
-from fecontact.models.shoulder_fe import ShoulderFE
+from fecontact.shoulder2d.fe_model import ShoulderFE
 
 P = ShoulderParameters()
 ANGLES = np.array([3.0, 10.0, 30.0, 60.0, 90.0, 120.0, 160.0])
@@ -90,8 +90,8 @@ def test_massive_tear_migrates_up_until_the_md_circle_meets_the_md_origin():
 def test_contact_width_of_a_hertzian_profile():
     from fecontact.fe.assembly import DofMap
     from fecontact.fe.points import PointSet
-    from fecontact.fe_parameters import FEParameters
-    from fecontact.models.cartilage import CartilageLayer
+    from fecontact.shoulder2d.fe_parameters import FEParameters
+    from fecontact.shoulder2d.cartilage import CartilageLayer
 
     fe = FEParameters()
     dm, ps = DofMap(), PointSet()

@@ -10,9 +10,9 @@ from hypothesis import strategies as st
 
 import appendix_a_reference as ref
 from fecontact import ShoulderParameters, SolverError, solve_algebraic
-from fecontact.geometry import cross
-from fecontact.muscle_lines import wrap_switch_angle
-from fecontact.parameters import MUSCLES
+from fecontact.core.geometry import cross
+from fecontact.shoulder2d.muscle_lines import wrap_switch_angle
+from fecontact.core.muscles import MUSCLES
 
 P = ShoulderParameters()
 ALPHA = np.arange(0.0, 180.0 + 1e-9, 0.25)
@@ -113,7 +113,7 @@ def test_no_abducting_moment_is_reported():
 
 def test_path_length_derivative_is_the_moment_arm():
     """Virtual work: the moment arm of each muscle is -dL/dalpha_gh, L its path length."""
-    from fecontact.geometry import circle_wrap, rotate
+    from fecontact.core.geometry import circle_wrap, rotate
 
     gh = np.radians(np.linspace(1.0, 119.0, 60))
     h = 1e-6
@@ -128,7 +128,7 @@ def test_path_length_derivative_is_the_moment_arm():
         tangent_o = np.sqrt(np.sum(o * o) - r * r)
         return np.where(wrapped, tangent_o + r * arc + tangent_i, np.linalg.norm(o - i, axis=-1))
 
-    from fecontact.muscle_lines import muscle_lines
+    from fecontact.shoulder2d.muscle_lines import muscle_lines
 
     arms = muscle_lines(P, gh).moment_arm
     for k, name in enumerate(MUSCLES):
@@ -147,7 +147,7 @@ mass = st.floats(min_value=0.0, max_value=20.0)
 @given(angles, ratio, ratio, ratio, ratio, ratio, mass)
 def test_equilibrium_holds_for_any_ratios(a, ad, pd, ss, sc, is_, m):
     p = P.with_ratios(AD=ad, PD=pd, SS=ss, SC=sc, IS=is_).replace(hand_mass_kg=m)
-    from fecontact.muscle_lines import muscle_lines
+    from fecontact.shoulder2d.muscle_lines import muscle_lines
 
     arms = muscle_lines(p, np.radians([a / 1.5])).moment_arm[0]
     if arms @ p.ratios <= 0.0:      # these ratios depress the arm: no solution, and it says so

@@ -8,10 +8,10 @@ import sys
 import numpy as np
 import pytest
 
-from fecontact.cli import main
-from fecontact.io import read_table
-from fecontact.results import BASE_COLUMNS, columns_for
-from fecontact.sweep import SWEEP_FILES
+from fecontact.cli.main import main
+from fecontact.io.files import read_table
+from fecontact.core.joint_force import BASE_COLUMNS, columns_for
+from fecontact.studies.sweep import SWEEP_FILES
 
 import appendix_a_reference as ref
 

@@ -6,8 +6,8 @@ import json
 import numpy as np
 import pytest
 
-from fecontact.cli import main
-from fecontact.io import read_table
+from fecontact.cli.main import main
+from fecontact.io.files import read_table
 
 
 def test_recruit_2d_and_3d(tmp_path, capsys):

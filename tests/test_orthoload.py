@@ -4,9 +4,9 @@
 import numpy as np
 import pytest
 
-from fecontact.orthoload import TASKS, data_dir, measured, read_forces, subject_parameters, task_motion
-from fecontact.stability import Stability
-from fecontact.studies.stability_run import run_stability_3d
+from fecontact.shoulder3d.orthoload import (TASKS, data_dir, measured, read_forces, subject_parameters, task_motion)
+from fecontact.stability.formulations import Stability
+from fecontact.studies.stability3d import run_stability_3d
 from fecontact.studies.stability_study import compare
 
 
@@ -21,7 +21,7 @@ def test_measured_forces_as_published():
 
 
 def test_task_motion_mapping():
-    from fecontact.movements import read_motion
+    from fecontact.shoulder3d.movements import read_motion
 
     m = task_motion("lateral")
     raw = read_motion(data_dir() / "lateral_raise_ik.mot", columns=("shoulder_elv", "scapula_upward_rot", "plane_elv"))

@@ -5,8 +5,9 @@ import dataclasses
 import pytest
 
 from fecontact import InputError, ShoulderParameters
-from fecontact.config import load_parameters, parameters_from_mapping, save_parameters
-from fecontact.parameters import MUSCLES, Muscle2D
+from fecontact.io.config import load_parameters, parameters_from_mapping, save_parameters
+from fecontact.core.muscles import MUSCLES
+from fecontact.shoulder2d.parameters import Muscle2D
 
 
 def test_table_a1_defaults():
@@ -99,8 +100,8 @@ def test_mapping_must_be_a_table():
 
 
 def test_fe_table_round_trip(tmp_path):
-    from fecontact.config import load_fe_parameters
-    from fecontact.fe_parameters import FEParameters
+    from fecontact.io.config import load_fe_parameters
+    from fecontact.shoulder2d.fe_parameters import FEParameters
 
     fe = FEParameters(mesh_size_mm=0.35, thickness_mm=10.0)
     path = tmp_path / "p.toml"

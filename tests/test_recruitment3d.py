@@ -6,12 +6,11 @@ checked in SPEC section 4."""
 import numpy as np
 import pytest
 
-from fecontact.kinematics3d import (generalized_force, jacobian, paper_projection,
-                                    rotation, weight_moment)
-from fecontact.models.recruitment3d import direct_qp, moment_arms, muscle_geometry, recruit
-from fecontact.movements import paper_movement
-from fecontact.parameters3d import Shoulder3DParameters
-from fecontact.studies.recruit3d_run import run_motion
+from fecontact.shoulder3d.kinematics import (generalized_force, jacobian, paper_projection, rotation, weight_moment)
+from fecontact.shoulder3d.recruitment import direct_qp, moment_arms, muscle_geometry, recruit
+from fecontact.shoulder3d.movements import paper_movement
+from fecontact.shoulder3d.parameters import Shoulder3DParameters
+from fecontact.shoulder3d.motion_run import run_motion
 
 P3 = Shoulder3DParameters()
 RNG = np.random.default_rng(5)
@@ -97,8 +96,8 @@ def test_moment_arm_signs():
 
 
 def test_recruit3d_cli(tmp_path, capsys):
-    from fecontact.cli import main
-    from fecontact.io import read_table
+    from fecontact.cli.main import main
+    from fecontact.io.files import read_table
 
     assert main(["recruit3d", "--movement", "fast", "--step", "0.05", "--out", str(tmp_path / "r")]) == 0
     t = read_table(tmp_path / "r" / "recruit3d.csv")
@@ -110,7 +109,7 @@ def test_recruit3d_cli(tmp_path, capsys):
 
 
 def test_reads_opensim_mot(tmp_path):
-    from fecontact.movements import read_motion
+    from fecontact.shoulder3d.movements import read_motion
 
     path = tmp_path / "m.mot"
     path.write_text("Coordinates\nversion=1\nendheader\ntime\tplane_elv\tshoulder_elv\taxial_rot\n"
@@ -121,7 +120,7 @@ def test_reads_opensim_mot(tmp_path):
 
 
 def test_3d_parameters_from_toml(tmp_path):
-    from fecontact.config import load_3d_parameters
+    from fecontact.io.config import load_3d_parameters
     from fecontact.errors import InputError
 
     path = tmp_path / "c.toml"
@@ -137,7 +136,7 @@ def test_3d_parameters_from_toml(tmp_path):
 
 
 def test_glenoid_frame():
-    from fecontact.models.recruitment3d import glenoid_frame
+    from fecontact.shoulder3d.recruitment import glenoid_frame
 
     s, a, n = glenoid_frame(P3, 0.0)
     assert np.allclose(np.array([s, a, n]) @ np.array([s, a, n]).T, np.eye(3), atol=1e-14)
@@ -176,9 +175,9 @@ def test_vectorised_motion_equals_frame_by_frame():
 
 
 def test_reaction_compresses_the_glenoid_and_its_direction_matches_the_stability_frame_problem():
-    from fecontact.models.recruitment3d import arm_state
-    from fecontact.models.stability_recruitment import FrameProblem, solve_frame
-    from fecontact.stability import Stability
+    from fecontact.shoulder3d.recruitment import arm_state
+    from fecontact.stability.frame import FrameProblem, solve_frame
+    from fecontact.stability.formulations import Stability
 
     t, _ = run_motion(P3, paper_movement("slow", step=0.1))
     assert np.all(t["R_compression_N"][1:] > 0)

@@ -7,13 +7,12 @@ import numpy as np
 import pytest
 import qpsolvers
 
-from fecontact.models.recruitment3d import arm_state
-from fecontact.models.stability_recruitment import (FrameProblem, _nonlinear_problem, objective,
-                                                    solve_frame)
-from fecontact.movements import paper_movement
-from fecontact.parameters import ShoulderParameters
-from fecontact.parameters3d import Shoulder3DParameters
-from fecontact.stability import Stability, curve_tan2, inside, perimeter_limit, polynomial_limit
+from fecontact.shoulder3d.recruitment import arm_state
+from fecontact.stability.frame import FrameProblem, _nonlinear_problem, objective, solve_frame
+from fecontact.shoulder3d.movements import paper_movement
+from fecontact.shoulder2d.parameters import ShoulderParameters
+from fecontact.shoulder3d.parameters import Shoulder3DParameters
+from fecontact.stability.formulations import Stability, curve_tan2, inside, perimeter_limit, polynomial_limit
 
 P3 = Shoulder3DParameters()
 CONVEX = ["none", "point", "circle", "ellipse", "planar", "conditional"]
@@ -47,7 +46,7 @@ def test_convex_and_nonlinear_paths_agree_3d(name):
 
 @pytest.mark.parametrize("name", CONVEX + ["polynomial"])
 def test_convex_and_nonlinear_paths_agree_2d(name):
-    from fecontact.models.recruitment2d import recruit_2d
+    from fecontact.studies.stability2d import recruit_2d
 
     st = Stability(name, scale=0.2 if name not in ("planar", "none") else 1.0, reserve_weight=None)
     alpha = np.arange(10.0, 171.0, 20.0)
@@ -134,7 +133,7 @@ def test_polynomial_orientation_and_values():
 
 
 def test_2d_recruitment_without_stability_is_an_independent_qp():
-    from fecontact.models.recruitment2d import fmax_2d, problems_2d, recruit_2d
+    from fecontact.studies.stability2d import fmax_2d, problems_2d, recruit_2d
 
     params = ShoulderParameters()
     alpha = np.array([15.0, 45.0, 90.0, 135.0])
@@ -146,8 +145,8 @@ def test_2d_recruitment_without_stability_is_an_independent_qp():
         assert np.allclose(fr.forces, ref, atol=1e-5 * fmax.max())
         assert prob.W @ fr.forces == pytest.approx(prob.Q, abs=1e-8)
     # F_GH balances the muscles and loads: compare with the algebraic force balance
-    from fecontact.loads import external_loads
-    from fecontact.muscle_lines import muscle_lines
+    from fecontact.shoulder2d.loads import external_loads
+    from fecontact.shoulder2d.muscle_lines import muscle_lines
 
     gh, st = params.split_abduction(alpha)
     lines = muscle_lines(params, np.radians(gh))

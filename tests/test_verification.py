@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fecontact import verification as v
+from fecontact.studies import verification as v
 
 
 def check(records):
@@ -19,7 +19,7 @@ def test_verification_case(key):
 
 
 def test_material_closed_forms():
-    from fecontact.materials import NeoHookean
+    from fecontact.fe.materials import NeoHookean
 
     m = NeoHookean()
     assert m.poisson == pytest.approx(0.45)
@@ -34,7 +34,7 @@ def test_material_closed_forms():
 
 def test_mesh_generation_and_files(tmp_path):
     from fecontact.errors import InputError
-    from fecontact.mesh import cartilage_mesh, load_mesh, node_set, save_mesh
+    from fecontact.shoulder2d.mesh import cartilage_mesh, load_mesh, node_set, save_mesh
 
     m = cartilage_mesh(0.7)
     art, bone = node_set(m, "articular"), node_set(m, "bone")
@@ -62,7 +62,7 @@ def test_mesh_generation_and_files(tmp_path):
 def test_shipped_mesh_is_the_generated_one():
     from pathlib import Path
 
-    from fecontact.mesh import cartilage_mesh, load_mesh
+    from fecontact.shoulder2d.mesh import cartilage_mesh, load_mesh
 
     shipped = load_mesh(Path(__file__).parents[1] / "meshes" / "glenoid_cartilage_0.7mm.vtu")
     assert np.allclose(shipped.p, cartilage_mesh(0.7).p)

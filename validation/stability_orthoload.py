@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from fecontact.studies.stability_coupling import write_coupling
-from fecontact.orthoload import subject_parameters
+from fecontact.shoulder3d.orthoload import subject_parameters
 from fecontact.studies.stability_study import run_study, write_study
 
 # seed 002, Results A (RMSE of the GH force magnitude, %BW, approximate as printed)

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..fe_parameters import FEParameters
-from ..io import write_table
-from ..models.shoulder_fe import ShoulderFE
-from ..parameters import ShoulderParameters
+from ..shoulder2d.fe_parameters import FEParameters
+from ..io.files import write_table
+from ..shoulder2d.fe_model import ShoulderFE
+from ..shoulder2d.parameters import ShoulderParameters
 
 DEFICIENCY_CASES = {"healthy": [], "SS": ["SS"], "SS+IS": ["SS", "IS"], "SS+SC+IS": ["SS", "SC", "IS"]}
 
@@ -21,7 +21,7 @@ def ac_sweep(params: ShoulderParameters, angles, fe: FEParameters | None = None,
 
 def deficiency_study(out, angles, params=None, fe=None, echo=print) -> dict:
     """Translation and contact angle for healthy, SS, SS+IS, SS+SC+IS deficient shoulders."""
-    from ..plotting import plot_study
+    from ..plotting.shoulder import plot_study
 
     params = params or ShoulderParameters()
     results, rows = {}, {"case": [], "alpha_deg": [], "translation_mm": [], "head_x_mm": [],
@@ -43,7 +43,7 @@ def deficiency_study(out, angles, params=None, fe=None, echo=print) -> dict:
 
 def load_study(out, angles, masses=(0.0, 2.0, 4.0, 6.0, 8.0, 10.0), params=None, fe=None, echo=print) -> dict:
     """Maximal superior translation, F_GH and F_MD against the handheld mass."""
-    from ..plotting import plot_load_study
+    from ..plotting.shoulder import plot_load_study
 
     params = params or ShoulderParameters()
     rows = {"hand_mass_kg": [], "max_translation_mm": [], "max_F_GH_N": [], "max_F_MD_N": [],

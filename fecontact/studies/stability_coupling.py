@@ -15,10 +15,11 @@ import time
 
 import numpy as np
 
-from ..io import write_table
-from ..models.recruitment2d import fmax_2d, recruit_2d
-from ..parameters import MUSCLES, ShoulderParameters
-from ..stability import Stability
+from ..io.files import write_table
+from .stability2d import fmax_2d, recruit_2d
+from ..core.muscles import MUSCLES
+from ..shoulder2d.parameters import ShoulderParameters
+from ..stability.formulations import Stability
 from .ac_studies import ac_sweep
 
 MIN_MD_FRACTION = 0.02
@@ -55,7 +56,7 @@ def couple(name: str, angles, params: ShoulderParameters | None = None, fe=None)
 
 
 def write_coupling(out, names, angles, params=None, fe=None, echo=print) -> list[dict]:
-    from ..plotting_stability import plot_coupling
+    from ..plotting.stability import plot_coupling
 
     rows, curves = [], {}
     long = {k: [] for k in ("formulation", "alpha_deg", "rigid_contact_angle_deg", "fe_contact_angle_deg",

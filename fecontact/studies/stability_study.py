@@ -10,9 +10,9 @@ import time
 
 import numpy as np
 
-from ..orthoload import TASKS, measured, subject_parameters, task_motion
-from ..stability import FORMULATIONS, Stability, perimeter_limit
-from .stability_run import run_stability_3d
+from ..shoulder3d.orthoload import TASKS, measured, subject_parameters, task_motion
+from ..stability.formulations import FORMULATIONS, Stability, perimeter_limit
+from .stability3d import run_stability_3d
 
 SENSITIVITY = [("planar", "u", 1.0), ("planar", "u", 10.0), ("curve", "u", 1.0), ("curve", "u", 10.0),
                ("polynomial", "scale", 0.5), ("polynomial", "scale", 2.0)]
@@ -106,10 +106,10 @@ STUDY_FILES = ("stability_summary.csv", "stability_summary.md", "stability.json"
 
 def write_study(out, tasks=tuple(TASKS), sensitivity: bool = True, on_run=None, every: int = 1) -> list[dict]:
     """Run the study and write its table, per-frame tables, summary and figures into out."""
-    from .. import __version__
-    from ..io import write_json, write_table
-    from ..orthoload import BODY_WEIGHT_N, DUMBBELL_KG, LOWPASS_HZ
-    from ..plotting_stability import plot_directions, plot_errors, plot_magnitudes, plot_sensitivity
+    from .._version import __version__
+    from ..io.files import write_json, write_table
+    from ..shoulder3d.orthoload import BODY_WEIGHT_N, DUMBBELL_KG, LOWPASS_HZ
+    from ..plotting.stability import plot_directions, plot_errors, plot_magnitudes, plot_sensitivity
 
     t0 = time.perf_counter()
     rows, tables, meas_all = run_study(tasks, sensitivity, on_run, every)

@@ -9,10 +9,11 @@ import time
 
 import numpy as np
 
-from ..fe_parameters import FEParameters
-from ..models.algebraic import solve_algebraic
-from ..models.shoulder_fe import ShoulderFE
-from ..parameters import MUSCLES, ShoulderParameters
+from ..shoulder2d.fe_parameters import FEParameters
+from ..shoulder2d.algebraic import solve_algebraic
+from ..shoulder2d.fe_model import ShoulderFE
+from ..core.muscles import MUSCLES
+from ..shoulder2d.parameters import ShoulderParameters
 
 COMPARED = [f"F_{m}_N" for m in MUSCLES] + ["F_GH_N"]
 
@@ -77,8 +78,8 @@ def case_parameters(name: str, base: ShoulderParameters | None = None) -> Should
 def run_validation(out, angles=None, elements=(2.0, 1.0, 0.5, 0.25), echo=print) -> dict:
     """Every case and the refinement study; writes validate.csv, validate.md,
     validate.json and the figures into ``out`` (a prepared folder)."""
-    from ..io import write_json, write_table
-    from ..plotting import plot_refinement, plot_validation
+    from ..io.files import write_json, write_table
+    from ..plotting.shoulder import plot_refinement, plot_validation
 
     angles = np.arange(0.0, 181.0, 1.0) if angles is None else np.asarray(angles, dtype=float)
     results, lines = {}, []

@@ -1,0 +1,96 @@
+"""Writing results: the CSV table, JSON metadata and the output-folder guard.
+
+Files are written to a temporary name and moved into place, so an interrupted run never
+leaves a half-written table; a folder that already holds results is only overwritten on
+request.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+
+
+def prepare_output(out_dir, names, force: bool = False) -> Path:
+    """Check that ``out_dir`` may receive the files ``names``: it is not a file, and it
+    holds none of them unless ``force``. Creates nothing (call :func:`ensure_dir` once
+    the results exist)."""
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise InputError("--out", f"{out} exists and is not a folder")
+    existing = [n for n in names if (out / n).exists()]
+    if existing and not force:
+        raise InputError("--out", f"{out} already holds results ({existing[0]}); "
+                         "choose another folder or pass --force to overwrite")
+    return out
+
+
+def ensure_dir(out_dir) -> Path:
+    out = Path(out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise InputError("--out", f"{out}: cannot create the folder ({err.strerror})") from None
+    return out
+
+
+def _atomic_write_text(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def _format(value) -> str:
+    if isinstance(value, (str, np.str_)):
+        return str(value)
+    if isinstance(value, (bool, np.bool_)):
+        return "1" if value else "0"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    v = float(value)
+    if math.isnan(v):
+        return "nan"
+    if math.isinf(v):
+        return "inf" if v > 0 else "-inf"
+    return f"{v:.10g}"
+
+
+def write_table(path, table: dict, columns) -> None:
+    """CSV with a header row of ``columns`` (in that order) and one row per entry."""
+    cols = [np.atleast_1d(np.asarray(table[c])) for c in columns]
+    lines = [",".join(columns)]
+    lines += [",".join(_format(c[i]) for c in cols) for i in range(len(cols[0]))]
+    _atomic_write_text(Path(path), "\n".join(lines) + "\n")
+
+
+def read_table(path) -> dict[str, np.ndarray]:
+    """Read a table written by :func:`write_table` back into float columns."""
+    data = np.genfromtxt(path, delimiter=",", names=True, dtype=float, ndmin=1)
+    return {name: np.asarray(data[name]) for name in data.dtype.names}
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _jsonable(obj.tolist())
+    if isinstance(obj, (np.bool_, bool)):
+        return bool(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        v = float(obj)
+        return v if math.isfinite(v) else str(v)
+    return obj
+
+
+def write_json(path, obj) -> None:
+    _atomic_write_text(Path(path), json.dumps(_jsonable(obj), indent=2) + "\n")

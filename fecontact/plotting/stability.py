@@ -1,0 +1,142 @@
+"""Figures of the stability formulations: GH force magnitude against the in vivo force
+(seed 002 Fig. 3), its errors (Fig. 3d), its direction on the glenoid plane with the
+perimeters (Fig. 4), the sensitivity runs (Fig. 6, Fig. 10), and one recruitment run."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core.muscles import MUSCLES
+from .shoulder import _save, muscles_and_joint, plt
+from ..stability.formulations import FORMULATIONS, Stability, perimeter_limit
+
+COLORS = dict(zip(FORMULATIONS, plt.get_cmap("tab10").colors))
+
+
+def draw_perimeters(ax, distance_mm: float, names=("circle", "ellipse", "polynomial"), scale: float = 1.0) -> None:
+    """Perimeters on the glenoid plane (mm; x anterior, y superior)."""
+    beta = np.radians(np.arange(0, 361.0))
+    v = np.column_stack([np.cos(beta), np.sin(beta)])        # (superior, anterior)
+    st = Stability(scale=scale)
+    for name, ls in zip(names, (":", "--", "-.")):
+        r = perimeter_limit(name, v, st) * distance_mm
+        ax.plot(r * v[:, 1], r * v[:, 0], ls, color="0.4", lw=0.8, label=f"{name} perimeter")
+
+
+def plot_magnitudes(tables: dict, meas_all: dict, path, body_weight_N: float) -> None:
+    fig, axes = plt.subplots(1, len(tables), figsize=(5 * len(tables), 4), constrained_layout=True, squeeze=False)
+    for ax, (task, runs) in zip(axes[0], tables.items()):
+        meas = meas_all[task]
+        ax.plot(meas.t, 100 * meas.magnitude / body_weight_N, "k-", lw=2.5, label="in vivo (S8R)")
+        for name in FORMULATIONS:
+            if name in runs:
+                ax.plot(runs[name]["time_s"], 100 * runs[name]["R_BW"], color=COLORS[name], lw=1, label=name)
+        ax.set(title=f"{task} raise", xlabel="time (s)", ylabel="GH force (%BW)")
+        ax.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=7, ncol=2)
+    _save(fig, path)
+
+
+def plot_errors(rows, path) -> None:
+    """Bars: largest over- and underestimation; dots: RMSE (seed 002 Fig. 3d)."""
+    tasks = list(dict.fromkeys(r["task"] for r in rows))
+    base = [r for r in rows if r["u"] == 3.0 and r["scale"] == 1.0]
+    fig, ax = plt.subplots(figsize=(11, 4), constrained_layout=True)
+    width = 0.8 / len(FORMULATIONS)
+    for j, name in enumerate(FORMULATIONS):
+        sel = [next((r for r in base if r["task"] == t and r["formulation"] == name), None) for t in tasks]
+        x = np.arange(len(tasks)) + (j - len(FORMULATIONS) / 2 + 0.5) * width
+        over = [r["max_over_BW_pct"] if r else np.nan for r in sel]
+        under = [r["max_under_BW_pct"] if r else np.nan for r in sel]
+        ax.bar(x, over, width, color=COLORS[name], alpha=0.5)
+        ax.bar(x, under, width, color=COLORS[name], alpha=0.5)
+        ax.plot(x, [r["rmse_BW_pct"] if r else np.nan for r in sel], "o", color=COLORS[name], mec="k", label=name)
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_xticks(np.arange(len(tasks)), [f"{t} raise" for t in tasks])
+    ax.set(ylabel="error in GH force (%BW)")
+    ax.legend(fontsize=8, ncol=4)
+    ax.grid(alpha=0.3, axis="y")
+    _save(fig, path)
+
+
+def plot_directions(runs: dict, meas, path, title: str, distance_mm: float) -> None:
+    names = [n for n in FORMULATIONS if n in runs]
+    fig, axes = plt.subplots(2, 4, figsize=(16, 8), constrained_layout=True)
+    d_ref = meas.direction * distance_mm
+    for ax, name in zip(axes.flat, names):
+        t = runs[name]
+        ok = t["success"] > 0
+        x, y = distance_mm * t["direction_ap"][ok], distance_mm * t["direction_si"][ok]
+        ax.scatter(d_ref[:, 1], d_ref[:, 0], s=8, color="0.6", alpha=0.4, label="in vivo")
+        ax.plot(d_ref[:, 1].mean(), d_ref[:, 0].mean(), "o", color="0.4", mec="k", ms=9)
+        ax.plot(x, y, "-", color=COLORS[name], lw=1, alpha=0.7)
+        ax.plot(np.nanmean(x), np.nanmean(y), "o", color=COLORS[name], mec="k", ms=9, label=name)
+        draw_perimeters(ax, distance_mm)
+        ax.set(title=name, xlabel="anterior (mm)", ylabel="superior (mm)", xlim=(-40, 40), ylim=(-40, 40))
+        ax.set_aspect("equal")
+        ax.grid(alpha=0.3)
+    axes.flat[0].legend(fontsize=7)
+    fig.suptitle(title)
+    _save(fig, path)
+
+
+def plot_sensitivity(runs: dict, meas, path, title: str, body_weight_N: float, distance_mm: float) -> None:
+    groups = [("planar", "u"), ("curve", "u"), ("polynomial", "scale")]
+    fig, axes = plt.subplots(2, 3, figsize=(15, 8), constrained_layout=True)
+    for j, (name, field) in enumerate(groups):
+        labels = [k for k in runs if k.split(" ")[0] == name]
+        ax, ax2 = axes[0, j], axes[1, j]
+        ax.plot(meas.t, 100 * meas.magnitude / body_weight_N, "k-", lw=2, label="in vivo")
+        for lab in labels:
+            t = runs[lab]
+            ax.plot(t["time_s"], 100 * t["R_BW"], lw=1, label=lab)
+            ax2.plot(distance_mm * t["direction_ap"], distance_mm * t["direction_si"], lw=1, label=lab)
+        draw_perimeters(ax2, distance_mm, names=("polynomial",) if name == "polynomial" else ("circle",))
+        ax.set(title=f"{name}: {field}", xlabel="time (s)", ylabel="GH force (%BW)")
+        ax2.set(xlabel="anterior (mm)", ylabel="superior (mm)", xlim=(-40, 40), ylim=(-40, 40))
+        ax2.set_aspect("equal")
+        for a in (ax, ax2):
+            a.grid(alpha=0.3)
+            a.legend(fontsize=7)
+    fig.suptitle(title)
+    _save(fig, path)
+
+
+def plot_recruit(table: dict, path, title: str, x_key: str, x_label: str, distance_mm: float = 25.0) -> None:
+    """One recruitment run: muscle forces, GH force (%BW), direction on the glenoid plane."""
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4), constrained_layout=True)
+    x = table[x_key]
+    bw = table["F_GH_BW"] if "F_GH_BW" in table else table["R_BW"]
+    muscles_and_joint(axes[0], axes[1], x, {m: table[f"F_{m}_N"] for m in MUSCLES}, 100 * bw, x_label,
+                      "muscle force (N)", "GH force (%BW)")
+    ap = table.get("direction_ap", np.zeros_like(x))
+    axes[2].plot(distance_mm * ap, distance_mm * table["direction_si"], "-o", ms=2)
+    draw_perimeters(axes[2], distance_mm)
+    axes[2].set(xlabel="anterior (mm)", ylabel="superior (mm)", xlim=(-40, 40), ylim=(-40, 40))
+    axes[2].set_aspect("equal")
+    axes[2].legend(fontsize=7)
+    axes[2].grid(alpha=0.3)
+    fig.suptitle(title)
+    _save(fig, path)
+
+
+def plot_coupling(curves: dict, path) -> None:
+    """Contact angle of the rigid 2D recruitment and of the AC model it drives, and the AC
+    head translation, formulation by formulation."""
+    from .shoulder import shade_rims
+
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
+    shade_rims(ax, "beyond the rims")
+    for name, (rigid, table, idx) in curves.items():
+        c = COLORS.get(name, "k")
+        ax.plot(rigid["alpha_deg"], rigid["contact_angle_deg"], "--", color=c, lw=1)
+        ok = table["converged"] > 0
+        ax.plot(table["alpha_deg"][ok], table["contact_angle_deg"][ok], "-", color=c, lw=1.5, label=f"{name} (FE)")
+        ax2.plot(table["alpha_deg"][ok], table["translation_mm"][ok], "-", color=c, label=name)
+    ax.set(xlabel="abduction (deg)", ylabel="contact angle (deg, + superior)", ylim=(-45, 45),
+           title="dashed: rigid recruitment; solid: AC model with its ratios")
+    ax2.set(xlabel="abduction (deg)", ylabel="head translation (mm, + superior)")
+    for a in (ax, ax2):
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7)
+    _save(fig, path)

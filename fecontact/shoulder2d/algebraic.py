@@ -1,0 +1,105 @@
+"""S1: the closed-form 2D ball-socket model of seed 001, Appendix A, vectorised over
+abduction angles.
+
+Each muscle force is r_K F_MD; moment equilibrium about the head centre gives F_MD
+(Eq. 15, the sum running over all six muscles); force equilibrium gives F_GH (Eq. 3),
+which passes through the head centre (frictionless ball-socket).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError, SolverError
+from ..core.geometry import cross
+from .loads import external_loads
+from .muscle_lines import MuscleLines, muscle_lines
+from ..core.muscles import MUSCLES
+from .parameters import ShoulderParameters
+from ..core.joint_force import gh_columns
+
+ANGLE_RANGE_DEG = (0.0, 180.0)
+
+
+@dataclass
+class AlgebraicResult:
+    """Solution at every requested angle (axis 0). ``muscle_forces`` (n, 6) in MUSCLES
+    order; ``F_GH`` (n, 2) is the force of the glenoid on the humerus; ``lines`` holds the
+    muscle geometry (points, directions, moment arms, wrap states); ``loads`` the external
+    (point, force) pairs. ``success`` and ``message`` as in scipy.optimize."""
+
+    alpha_deg: np.ndarray
+    alpha_gh_deg: np.ndarray
+    alpha_st_deg: np.ndarray
+    muscle_forces: np.ndarray
+    F_GH: np.ndarray
+    lines: MuscleLines
+    loads: list = field(repr=False)
+    body_weight_N: float = 750.0
+    success: bool = True
+    message: str = "solved"
+
+    @property
+    def F_MD(self) -> np.ndarray:
+        return self.muscle_forces[:, 0]
+
+    def wrapped(self, name: str) -> np.ndarray:
+        return self.lines.wrapped[:, MUSCLES.index(name)]
+
+    def table(self) -> dict[str, np.ndarray]:
+        """Columns of the result table (SPEC section 6)."""
+        cols = {"alpha_deg": self.alpha_deg, "alpha_gh_deg": self.alpha_gh_deg,
+                "alpha_st_deg": self.alpha_st_deg}
+        cols.update({f"F_{m}_N": self.muscle_forces[:, k] for k, m in enumerate(MUSCLES)})
+        cols.update(gh_columns(self.F_GH, self.body_weight_N))
+        return cols
+
+    def residuals(self) -> tuple[np.ndarray, np.ndarray]:
+        """Force (n, 2) and moment (n,) imbalance of the humerus: every force on it summed."""
+        muscles = self.muscle_forces[..., None] * self.lines.direction
+        force = muscles.sum(axis=1) + self.F_GH + sum(f for _, f in self.loads)
+        moment = cross(self.lines.point, muscles).sum(axis=1) + sum(cross(x, f) for x, f in self.loads)
+        return force, moment
+
+
+def check_angles(alpha_deg, field_name: str = "alpha") -> np.ndarray:
+    """Abduction angles (deg) as a 1-D array, every one within [0, 180]."""
+    a = np.atleast_1d(np.asarray(alpha_deg, dtype=float))
+    lo, hi = ANGLE_RANGE_DEG
+    bad = ~np.isfinite(a) | (a < lo) | (a > hi)
+    if a.ndim != 1 or a.size == 0:
+        raise InputError(field_name, "expected a non-empty list of abduction angles in degrees")
+    if bad.any():
+        raise InputError(field_name, f"{a[bad][0]:g} deg is outside the allowed range [{lo:g}, {hi:g}] deg")
+    return a
+
+
+def solve_algebraic(params: ShoulderParameters, alpha_deg) -> AlgebraicResult:
+    """Solve the algebraic ball-socket model at total abduction angles ``alpha_deg``.
+
+    Raises SolverError (naming the first angle) where the muscles, in their ratios, have
+    no abducting moment to balance the arm: F_MD would be infinite or negative.
+    """
+    alpha = check_angles(alpha_deg)
+    gh_deg, st_deg = params.split_abduction(alpha)
+    gh, st = np.radians(gh_deg), np.radians(st_deg)
+    lines = muscle_lines(params, gh)
+    loads = external_loads(params, gh, st)
+    m_ext = sum(cross(x, f) for x, f in loads)            # moment of the external loads
+    r = params.ratios
+    m_muscles = lines.moment_arm @ r                      # moment per newton of F_MD
+    needed = m_ext < 0.0                                  # the arm must be held up
+    bad = (m_muscles <= 0.0) & needed
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise SolverError("the muscles, in their ratios, have no abducting moment "
+                          f"(sum r_K X_K sin(dalpha_K) = {m_muscles[i]:.3g} mm) to hold the arm",
+                          where=f"alpha = {alpha[i]:g} deg")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f_md = np.where(needed, -m_ext / m_muscles, 0.0)
+    forces = f_md[:, None] * r[None, :]
+    f_gh = -((forces[..., None] * lines.direction).sum(axis=1) + sum(f for _, f in loads))
+    return AlgebraicResult(alpha, gh_deg, st_deg, forces, f_gh, lines, loads,
+                           params.body_weight_N)

@@ -1,0 +1,103 @@
+"""The glenoid cartilage layer as a part of the shoulder system (articular contact, AC):
+the neo-Hookean continuum with its bone side fixed, and frictionless contact of its
+articular nodes with the rigid humeral head (a circle centred on the humerus reference
+node). Outputs: the force of the glenoid on the humerus (the resultant of the contact
+forces), nodal pressures, the contact width."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..fe.contact import CircleContact
+from ..fe.continuum import HyperelasticContinuum
+from ..fe.materials import NeoHookean
+from .mesh import LayerGeometry, cartilage_mesh, check_mesh, node_set, tributary_lengths
+
+
+@dataclass
+class CartilageLayer:
+    """A cartilage mesh with its material and thickness (build it from FEParameters with
+    ``CartilageLayer.default(fe)`` or from a mesh file)."""
+
+    mesh: object
+    material: NeoHookean
+    thickness_mm: float
+    head_radius_mm: float = 24.0
+    components: list = field(default_factory=list, init=False)
+
+    @classmethod
+    def default(cls, fe, mesh=None) -> "CartilageLayer":
+        mesh = mesh if mesh is not None else cartilage_mesh(fe.mesh_size_mm, LayerGeometry.from_fe(fe))
+        check_mesh(mesh, "cartilage mesh")
+        return cls(mesh, NeoHookean(fe.c10_MPa, fe.bulk_modulus_MPa), fe.thickness_mm, fe.head_radius_mm)
+
+    def attach(self, dm, ps, head_centre: int, fe) -> "CartilageLayer":
+        probe = HyperelasticContinuum(self.mesh, self.material, self.thickness_mm)
+        block = dm.add("cartilage", probe.size)
+        self.cont = HyperelasticContinuum(self.mesh, self.material, self.thickness_mm, offset=int(block[0]))
+        art = node_set(self.mesh, "articular")
+        # articular nodes in angular order, superior rim first
+        ang = np.arctan2(self.mesh.p[1, art], -self.mesh.p[0, art])
+        self.surface = art[np.argsort(-ang)]
+        nd = self.cont.node_dofs(self.surface)
+        pts = [ps.add_node(self.mesh.p[:, n], nd[i, 0], nd[i, 1]) for i, n in enumerate(self.surface)]
+        lam = dm.add("head_contact", len(pts))
+        # complementarity scale ~ the layer's contact stiffness per node (N/mm): keeps the
+        # active-set decisions balanced from compressible to nearly incompressible layers
+        k = self.material.bulk_modulus * self.thickness_mm * fe.mesh_size_mm / fe.cartilage_mid_mm
+        self.contact = CircleContact(pts, head_centre, self.head_radius_mm, lam, complementarity_scale=k,
+                                     gap_tolerance=1e-8)
+        self.fixed_dofs = self.cont.node_dofs(node_set(self.mesh, "bone")).ravel()
+        self.components = [self.cont, self.contact]
+        x = self.mesh.p[:, self.surface].T
+        self.tributary = tributary_lengths(x)
+        seg = np.linalg.norm(np.diff(x, axis=0), axis=1)
+        self.arc_position = np.concatenate([[0.0], np.cumsum(seg)])          # from the superior rim
+        return self
+
+    # -- outputs ----------------------------------------------------------------------------
+    def head_force(self, st) -> np.ndarray:
+        """Force of the glenoid on the humerus: minus the sum of the circle's forces on the
+        articular nodes."""
+        return -self.contact.forces(st).sum(axis=0)
+
+    def pressures(self, st) -> np.ndarray:
+        """Nodal contact pressure (MPa) in angular order (superior rim first)."""
+        return st.u[self.contact.mult] / (self.tributary * self.thickness_mm)
+
+    def contact_width(self, p) -> float:
+        """Arc length between the two edges of the loaded zone. Near an edge the pressure
+        falls like a square root (Hertz), so p^2 is extrapolated linearly from the last two
+        loaded nodes to zero, the edge kept between the last loaded and first unloaded node."""
+        on = np.nonzero(p > 0)[0]
+        if on.size == 0:
+            return 0.0
+        s, q = self.arc_position, p**2
+
+        def edge(last, inner, outer):
+            if outer is None:
+                return s[last]
+            if inner is None or q[inner] <= q[last]:
+                return 0.5 * (s[last] + s[outer])
+            x = s[last] + q[last] * (s[last] - s[inner]) / (q[inner] - q[last])
+            return float(np.clip(x, min(s[last], s[outer]), max(s[last], s[outer])))
+
+        a, b = on[0], on[-1]
+        n = len(p)
+        lo = edge(a, a + 1 if a + 1 <= b else None, a - 1 if a > 0 else None)
+        hi = edge(b, b - 1 if b - 1 >= a else None, b + 1 if b + 1 < n else None)
+        return float(hi - lo)
+
+    def contact_outputs(self, st) -> dict:
+        p = self.pressures(st)
+        on = p > 0
+        return {"max_pressure_MPa": float(p.max()), "contact_width_mm": self.contact_width(p),
+                "rim_contact": int(on[0] or on[-1]) * (1 if on[0] else -1),
+                "pressure_profile": p}
+
+    def check(self, st) -> str | None:
+        if not np.any(st.u[self.contact.mult] > 0):
+            return "the head has lost contact with the glenoid (it left the socket)"
+        return None

@@ -1,0 +1,78 @@
+"""Parameters of the finite-element shoulder models (SPEC section 3) that the algebraic
+model does not have: cable discretisation, force captor, cartilage layer, material,
+contact and solver settings. Every field is validated; defaults documented per field."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from ..core import checks
+
+
+@dataclass(frozen=True)
+class FEParameters:
+    """Cables: ``cable_element_mm`` the target truss length along the MD and SS chains (the
+    difference to the algebraic model falls as its square); ``cable_EA_N`` their axial
+    stiffness; ``md_overhang_mm`` / ``ss_overhang_mm`` how far each chain reaches past the
+    tangent point at alpha = 0 (the chains slide over the circles as the humerus turns);
+    ``cable_stabilization_N_per_mm`` weak springs from each free cable node to its initial
+    position, needed only where the cables carry no tension (alpha = 0); their largest
+    force is reported. ``adaptive_stabilization_N_per_mm``: springs to the last converged
+    positions, switched on only to retry a failed step with slack cables (180 deg).
+    Captor: ``captor_stiffness_N_per_mm`` and ``captor_length_mm`` of the
+    spring between nodes 1 and 2 that measures F_MD.
+
+    Cartilage (AC): ``mesh_size_mm`` average element size; ``c10_MPa`` and
+    ``bulk_modulus_MPa`` of the neo-Hookean material (K = 34.8 MPa: small-strain Poisson
+    ratio 0.45); ``thickness_mm`` out-of-plane thickness of the plane-strain section;
+    ``head_radius_mm``, ``articular_radius_mm``, ``bone_radius_mm``, ``cartilage_mid_mm``
+    (thickness at the glenoid middle) and ``rim_angle_deg`` of the layer.
+
+    Solver: ``newton_atol_N`` the residual tolerance (N; moments are divided by 100 mm),
+    ``newton_max_iter`` iterations per solve, ``min_increment_deg`` the smallest increment
+    before a step is given up.
+    """
+
+    cable_element_mm: float = 0.5
+    cable_EA_N: float = 1.0e5
+    md_overhang_mm: float = 15.0
+    ss_overhang_mm: float = 15.0
+    cable_stabilization_N_per_mm: float = 1.0e-9
+    adaptive_stabilization_N_per_mm: float = 1.0e-3
+    captor_stiffness_N_per_mm: float = 1.0e4
+    captor_length_mm: float = 1.0
+    mesh_size_mm: float = 0.7
+    c10_MPa: float = 1.8
+    bulk_modulus_MPa: float = 34.8
+    thickness_mm: float = 25.0
+    head_radius_mm: float = 24.0
+    articular_radius_mm: float = 26.0
+    bone_radius_mm: float = 30.0
+    cartilage_mid_mm: float = 2.0
+    rim_angle_deg: float = 33.0
+    newton_atol_N: float = 1.0e-7
+    newton_max_iter: int = 15
+    min_increment_deg: float = 0.25
+
+    def __post_init__(self):
+        pos = dict(low=0.0, low_open=True)
+        nonneg = dict(low=0.0)
+        spec = {
+            "cable_element_mm": dict(low=1e-3, high=10.0), "cable_EA_N": pos,
+            "md_overhang_mm": pos, "ss_overhang_mm": pos, "cable_stabilization_N_per_mm": nonneg,
+            "adaptive_stabilization_N_per_mm": nonneg,
+            "captor_stiffness_N_per_mm": pos, "captor_length_mm": pos,
+            "mesh_size_mm": dict(low=0.01, high=5.0), "c10_MPa": pos, "bulk_modulus_MPa": pos,
+            "thickness_mm": pos, "head_radius_mm": pos, "articular_radius_mm": pos,
+            "bone_radius_mm": pos, "cartilage_mid_mm": pos,
+            "rim_angle_deg": dict(low=1.0, high=89.0), "newton_atol_N": pos,
+            "newton_max_iter": dict(low=1, high=1000), "min_increment_deg": pos,
+        }
+        checks.frozen_numbers(self, spec, integers=("newton_max_iter",))
+        if self.articular_radius_mm <= self.head_radius_mm:
+            raise checks.InputError("articular_radius_mm", f"{self.articular_radius_mm:g} must exceed "
+                                    f"head_radius_mm ({self.head_radius_mm:g})")
+
+    def replace(self, **changes) -> "FEParameters":
+        return dataclasses.replace(self, **changes)

@@ -1,0 +1,136 @@
+"""Parameters of the 2D shoulder models (seed 001, Table A1), typed and validated.
+
+Frame fixed to the scapula, origin at the humeral head centre in the initial position,
+x lateral (the glenoid faces +x), y superior; mm, N, kg. Origins are fixed to the
+scapula; insertions are given at alpha = 0 and rotate with the humerus by alpha_gh.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..core import checks
+from ..core.muscles import MUSCLE_NAMES, MUSCLES, REFERENCE_MUSCLE
+from ..errors import InputError
+
+@dataclass(frozen=True)
+class Muscle2D:
+    """One muscle of the 2D model.
+
+    origin_mm: fixed on the scapula. insertion_mm: on the humerus, at alpha = 0.
+    ratio: r_K = F_K / F_MD (>= 0). wrap_radius_mm: radius of the rigid circle centred on
+    the humeral head the muscle wraps on (None: a straight line). wrap_sense: +1 when the
+    wrapped muscle pulls the circle counter-clockwise (abducting), -1 otherwise.
+    """
+
+    origin_mm: tuple[float, float]
+    insertion_mm: tuple[float, float]
+    ratio: float
+    wrap_radius_mm: float | None = None
+    wrap_sense: int = 1
+
+    def checked(self, name: str) -> "Muscle2D":
+        f = f"muscles.{name}"
+        origin = checks.point(f"{f}.origin_mm", self.origin_mm)
+        insertion = checks.point(f"{f}.insertion_mm", self.insertion_mm)
+        ratio = checks.number(f"{f}.ratio", self.ratio, low=0.0)
+        if name == REFERENCE_MUSCLE and ratio != 1.0:
+            raise InputError(f"{f}.ratio", f"{ratio:g} not allowed: {REFERENCE_MUSCLE} is the "
+                             "reference muscle, its ratio is 1 by definition")
+        radius = self.wrap_radius_mm
+        if radius is not None:
+            radius = checks.number(f"{f}.wrap_radius_mm", radius, low=0.0, low_open=True)
+            for label, p in (("origin_mm", origin), ("insertion_mm", insertion)):
+                dist = math.hypot(*p)
+                if dist <= radius:
+                    raise InputError(f"{f}.{label}", f"{list(p)} lies {dist:.3g} mm from the head "
+                                     f"centre, inside the wrap circle of radius {radius:g} mm: "
+                                     "the muscle cannot wrap (it must lie outside the circle)")
+        sense = checks.choice(f"{f}.wrap_sense", self.wrap_sense, (1, -1))
+        return Muscle2D(origin, insertion, ratio, radius, sense)
+
+
+def _table_a1() -> dict[str, Muscle2D]:
+    # Seed 001, Table A1 (PD insertion symbols swapped in print: its value is (20, -90)).
+    return {
+        "MD": Muscle2D((2.0, 33.0), (20.0, -90.0), 1.0, 30.0),
+        "AD": Muscle2D((-15.0, 29.0), (20.0, -90.0), 0.8),
+        "PD": Muscle2D((-55.0, 23.0), (20.0, -90.0), 0.2),
+        "SS": Muscle2D((-81.0, 25.0), (23.0, 13.0), 0.5, 26.0),
+        "SC": Muscle2D((-99.0, -23.0), (0.0, 10.0), 0.5),
+        "IS": Muscle2D((-97.0, -22.0), (5.0, 9.0), 0.5),
+    }
+
+
+@dataclass(frozen=True)
+class ShoulderParameters:
+    """Everything the 2D models share. Defaults: seed 001 Table A1.
+
+    arm_mass_kg: arm mass (3.75 kg, 5 % of 75 kg), its weight acts at arm_com_mm on the
+    humeral axis. hand_mass_kg: handheld mass at hand_distance_mm on the humeral axis.
+    rhythm: alpha_gh / alpha_st (2). gravity_m_s2: g (10). body_weight_N: the %BW unit
+    (750 N).
+    """
+
+    muscles: dict[str, Muscle2D] = field(default_factory=_table_a1)
+    arm_mass_kg: float = 3.75
+    arm_com_mm: float = 320.0
+    hand_mass_kg: float = 0.0
+    hand_distance_mm: float = 640.0
+    rhythm: float = 2.0
+    gravity_m_s2: float = 10.0
+    body_weight_N: float = 750.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "muscles", checks.muscle_set(self.muscles, MUSCLES))
+        pos = dict(low=0.0, low_open=True)
+        checks.frozen_numbers(self, {"arm_mass_kg": pos, "arm_com_mm": pos, "hand_mass_kg": dict(low=0.0),
+                                     "hand_distance_mm": pos, "rhythm": pos, "gravity_m_s2": pos,
+                                     "body_weight_N": pos})
+
+    # -- derived quantities --------------------------------------------------------------
+    @property
+    def ratios(self) -> np.ndarray:
+        """r_K in MUSCLES order."""
+        return np.array([self.muscles[k].ratio for k in MUSCLES])
+
+    @property
+    def arm_weight_N(self) -> float:
+        return self.arm_mass_kg * self.gravity_m_s2
+
+    @property
+    def hand_weight_N(self) -> float:
+        return self.hand_mass_kg * self.gravity_m_s2
+
+    def split_abduction(self, alpha_deg):
+        """Total abduction (deg) -> (alpha_gh, alpha_st) in degrees, by the rhythm."""
+        alpha = np.asarray(alpha_deg, dtype=float)
+        gh = alpha * self.rhythm / (1.0 + self.rhythm)
+        return gh, alpha - gh
+
+    # -- variants ------------------------------------------------------------------------
+    def with_ratios(self, **ratios: float) -> "ShoulderParameters":
+        """A copy with some ratios replaced, e.g. ``p.with_ratios(SS=0.3)``."""
+        muscles = dict(self.muscles)
+        for name, r in ratios.items():
+            if name not in MUSCLES:
+                raise InputError("ratio", f"unknown muscle {name!r}; allowed: {', '.join(MUSCLES)}")
+            muscles[name] = dataclasses.replace(muscles[name], ratio=r)
+        return dataclasses.replace(self, muscles=muscles)
+
+    def with_deficient(self, names) -> "ShoulderParameters":
+        """A copy with the ratios of the deficient muscles set to zero."""
+        names = list(names)
+        for name in names:
+            if name not in MUSCLES or name == REFERENCE_MUSCLE:
+                allowed = ", ".join(m for m in MUSCLES if m != REFERENCE_MUSCLE)
+                raise InputError("deficient", f"{name!r} cannot be deficient; allowed: {allowed}"
+                                 + (" (MD is the reference muscle)" if name == REFERENCE_MUSCLE else ""))
+        return self.with_ratios(**{n: 0.0 for n in names})
+
+    def replace(self, **changes) -> "ShoulderParameters":
+        return dataclasses.replace(self, **changes)

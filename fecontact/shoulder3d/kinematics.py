@@ -1,0 +1,105 @@
+"""Kinematics and inverse dynamics of the 3D arm (seed 000), in Table 1 axes.
+
+Orientation R(q) = Rz(phi) Ry(theta) Rz(psi) (scipy.spatial.transform, intrinsic 'ZYZ').
+World angular velocity omega = J(q) qdot with J = [e_z, Rz(phi) e_y, Rz(phi) Ry(theta) e_z];
+a moment M (world frame) does the virtual work Q = J^T M on the generalised coordinates.
+The arm is a rigid body rotating about the fixed joint centre: inertia about the joint
+diag(I_t + m l^2, I_t + m l^2, I_l) in the body frame (long axis body z), centre of mass at
+-l on the long axis. The generalised force the muscles must supply, Q, follows from the
+moment balance about the joint centre, dH/dt = M_muscles + M_weight (the reaction passes
+through the centre); tests check it against Lagrange's equations with the paper's T (Eq. 2)
+and V (Eq. 3), and J^T against the paper's projection P (Eq. 6).
+
+Every function broadcasts over leading axes: q, qdot, qddot of shape (..., 3), so a whole
+motion is evaluated at once.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from .parameters import Shoulder3DParameters
+
+DOWN = np.array([0.0, 0.0, -1.0])
+
+
+def rotation(q) -> np.ndarray:
+    """R(q) for q = (phi, theta, psi) in radians, (..., 3) -> (..., 3, 3)."""
+    q = np.asarray(q, dtype=float)
+    return Rotation.from_euler("ZYZ", q.reshape(-1, 3)).as_matrix().reshape(q.shape[:-1] + (3, 3))
+
+
+def jacobian(q) -> np.ndarray:
+    """World angular-velocity Jacobian J(q), (..., 3, 3): omega = J qdot."""
+    q = np.asarray(q, dtype=float)
+    phi, theta = q[..., 0], q[..., 1]
+    cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
+    z, o = np.zeros_like(phi), np.ones_like(phi)
+    cols = [np.stack([z, z, o], -1), np.stack([-sf, cf, z], -1), np.stack([cf * st, sf * st, ct], -1)]
+    return np.stack(cols, axis=-1)
+
+
+def jacobian_rate(q, qdot) -> np.ndarray:
+    """dJ/dt (..., 3, 3), differentiated in closed form."""
+    q, qdot = np.asarray(q, dtype=float), np.asarray(qdot, dtype=float)
+    phi, theta = q[..., 0], q[..., 1]
+    a, b = qdot[..., 0], qdot[..., 1]
+    cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
+    z = np.zeros_like(phi)
+    cols = [np.stack([z, z, z], -1), np.stack([-a * cf, -a * sf, z], -1),
+            np.stack([-a * sf * st + b * cf * ct, a * cf * st + b * sf * ct, -b * st], -1)]
+    return np.stack(cols, axis=-1)
+
+
+def scapula_rotation(angle) -> np.ndarray:
+    """The scapula's rotation matrices for turns ``angle`` (rad, (...,)) about Y."""
+    angle = np.asarray(angle, dtype=float)
+    return Rotation.from_euler("Y", angle.reshape(-1, 1)).as_matrix().reshape(angle.shape + (3, 3))
+
+
+def inertia_joint(p: Shoulder3DParameters) -> np.ndarray:
+    """Body-frame inertia about the joint centre (kg m^2) of the arm and a hand mass."""
+    m, l = p.arm_mass_kg, p.arm_com_m
+    it = p.inertia_transverse + m * l**2 + p.hand_mass_kg * p.hand_distance_m**2
+    return np.diag([it, it, p.inertia_long])
+
+
+def _mv(A, v):
+    return np.einsum("...ij,...j->...i", A, v)
+
+
+def angular_motion(q, qdot, qddot):
+    """(omega, omega_dot) in the world frame, (..., 3) each."""
+    J = jacobian(q)
+    return _mv(J, qdot), _mv(J, qddot) + _mv(jacobian_rate(q, qdot), qdot)
+
+
+def weight_moment(p: Shoulder3DParameters, R) -> np.ndarray:
+    """Moment (N m, world) of the arm and hand weights about the joint centre."""
+    axis = _mv(R, DOWN)
+    lever = p.arm_com_m * p.arm_weight_N + p.hand_distance_m * p.hand_mass_kg * p.gravity_m_s2
+    return lever * np.cross(axis, DOWN)
+
+
+def generalized_force(p: Shoulder3DParameters, q, qdot, qddot) -> np.ndarray:
+    """Q (N m, (..., 3)) the muscles must supply along the Euler coordinates."""
+    R = rotation(q)
+    w, wdot = angular_motion(q, qdot, qddot)
+    I_world = R @ inertia_joint(p) @ np.swapaxes(R, -1, -2)
+    dH = _mv(I_world, wdot) + np.cross(w, _mv(I_world, w))
+    return _mv(np.swapaxes(jacobian(q), -1, -2), dH - weight_moment(p, R))
+
+
+def point_acceleration(q, qdot, qddot, distance_m) -> np.ndarray:
+    """Acceleration (m/s^2, world, (..., 3)) of the point at ``distance_m`` on the humeral axis."""
+    w, wdot = angular_motion(q, qdot, qddot)
+    c = distance_m * _mv(rotation(q), DOWN)
+    return np.cross(wdot, c) + np.cross(w, np.cross(w, c))
+
+
+def paper_projection(q) -> np.ndarray:
+    """The paper's Eq. 6 (ISB axes: body moment components ordered X, Y, Z of ISB)."""
+    _, theta, psi = q
+    return np.array([[np.sin(theta) * np.sin(psi), np.cos(theta), -np.sin(theta) * np.cos(psi)],
+                     [np.cos(psi), 0.0, np.sin(psi)], [0.0, 1.0, 0.0]])

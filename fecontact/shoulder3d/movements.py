@@ -1,0 +1,113 @@
+"""Prescribed motions of the 3D arm: the paper's Eq. 19 (slow abduction, T = 20 s), Eq. 20
+(with conjunct external rotation), the fast abduction (T = 2 s), an in vivo-like profile, and
+motions read from CSV or OpenSim .mot files. Angles in radians inside, degrees in files.
+
+The in vivo-like profile (the paper's recorded data are not available): elevation from 0 to
+150 degrees and back along minimum-jerk curves theta(t) = -150 deg s(tau), s = 10 tau^3 -
+15 tau^4 + 6 tau^5, 3 s up and 3 s down, so that velocity and acceleration are zero at rest
+and at the top.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+
+
+@dataclass
+class Motion:
+    name: str
+    t: np.ndarray          # s
+    q: np.ndarray          # (n, 3) rad: phi, theta, psi
+    qdot: np.ndarray
+    qddot: np.ndarray
+    scapula: np.ndarray | None = None   # (n,) rad about Y, when measured (else the rhythm)
+
+
+def _cosine(t, T, amp):
+    w = 2 * np.pi / T
+    return amp * (np.cos(w * t) - 1), -amp * w * np.sin(w * t), -amp * w * w * np.cos(w * t)
+
+
+def paper_movement(name: str, step: float = 0.01, up_to_deg: float = 150.0) -> Motion:
+    """Eq. 19/20 movements from rest up to ``up_to_deg`` of elevation (the paper performs
+    0 to 150 degrees: 7.3 s of the slow movement)."""
+    if name == "invivo":
+        return minimum_jerk(step)
+    T = {"slow": 20.0, "rotation": 20.0, "fast": 2.0}.get(name)
+    if T is None:
+        raise InputError("--movement", f"{name!r} is not one of slow, rotation, fast, invivo, or a .mot/.csv file")
+    t_end = T / (2 * np.pi) * np.arccos(1 - 2 * up_to_deg / 180.0)
+    t = np.arange(0.0, t_end + 1e-12, step)
+    th, thd, thdd = _cosine(t, T, np.pi / 2)
+    z = np.zeros_like(t)
+    if name == "rotation":
+        ps, psd, psdd = _cosine(t, T, np.pi / 8)
+    else:
+        ps = psd = psdd = z
+    return Motion(name, t, np.column_stack([z, th, ps]), np.column_stack([z, thd, psd]),
+                  np.column_stack([z, thdd, psdd]))
+
+
+def minimum_jerk(step: float, up: float = 3.0, top_deg: float = 150.0) -> Motion:
+    t = np.arange(0.0, 2 * up + 1e-12, step)
+    tau = np.where(t <= up, t / up, (2 * up - t) / up)
+    sgn = np.where(t <= up, 1.0, -1.0)
+    s = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
+    sd = (30 * tau**2 - 60 * tau**3 + 30 * tau**4) / up * sgn
+    sdd = (60 * tau - 180 * tau**2 + 120 * tau**3) / up**2
+    amp = -np.radians(top_deg)
+    z = np.zeros_like(t)
+    return Motion("invivo", t, np.column_stack([z, amp * s, z]), np.column_stack([z, amp * sd, z]),
+                  np.column_stack([z, amp * sdd, z]))
+
+
+def from_angles(name: str, t, q, scapula=None) -> Motion:
+    """A motion from sampled angles q (n, 3) in radians: velocities and accelerations by
+    second-order finite differences in time."""
+    qd = np.gradient(q, t, axis=0, edge_order=2)
+    return Motion(name, t, q, qd, np.gradient(qd, t, axis=0, edge_order=2), scapula)
+
+
+def read_motion(path, columns=("plane_elv", "shoulder_elv", "axial_rot"), every: int = 1,
+                field: str = "--movement") -> Motion:
+    """A motion from an OpenSim .mot (header up to 'endheader') or a CSV with a header row.
+    ``columns`` name the plane of elevation, the elevation and the axial rotation (degrees;
+    OpenSim's positive elevation is theta < 0 here)."""
+    t, deg = read_angles(path, columns, every, field)
+    return from_angles(Path(path).stem, t, np.radians(deg) * np.array([1.0, -1.0, 1.0]))
+
+
+def read_angles(path, columns, every: int = 1, field: str = "--movement") -> tuple[np.ndarray, np.ndarray]:
+    """(time s, the named columns (n, len(columns)) as written) of a .mot or CSV file."""
+    path = Path(path)
+    try:
+        text = path.read_text().splitlines()
+    except OSError as err:
+        raise InputError(field, f"{path}: cannot be read ({err.strerror})") from None
+    start = 0
+    for k, line in enumerate(text):
+        if line.strip().lower() == "endheader":
+            start = k + 1
+            break
+    sep = "," if path.suffix.lower() == ".csv" else None
+    header = text[start].replace(",", " ").split() if sep else text[start].split()
+    if "time" not in header:
+        raise InputError(field, f"{path}: no 'time' column (found {', '.join(header[:6])}...)")
+    missing = [c for c in columns if c not in header]
+    if missing:
+        raise InputError("--columns", f"{path}: no column {missing[0]!r}; found {', '.join(header)}")
+    try:
+        data = np.array([[float(v) for v in (row.split(",") if sep else row.split())]
+                         for row in text[start + 1:] if row.strip()])
+    except ValueError as err:
+        raise InputError(field, f"{path}: not numeric data ({err})") from None
+    data = data[::every]
+    t = data[:, header.index("time")]
+    if len(t) < 3 or np.any(np.diff(t) <= 0):
+        raise InputError(field, f"{path}: time must increase over at least 3 rows")
+    return t, np.column_stack([data[:, header.index(c)] for c in columns])

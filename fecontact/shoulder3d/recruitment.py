@@ -1,0 +1,169 @@
+"""S4: muscle recruitment of the 3D rigid shoulder (seed 000): moment-arm matrix from
+spherical wrapping, W = J^T B, pseudo-inverse W+ = E^-1 W^T (W E^-1 W^T)^-1 with
+E = diag(1/PCSA^2), then the null-space QP for 0 <= F <= Fmax (Eq. 12-17), and the joint
+reaction from Eq. 18.
+
+The geometry and dynamics of a whole motion are evaluated at once (``arm_state``); only
+the 3 x 6 recruitment is solved frame by frame. At theta = 0 (gimbal lock) the inverse in
+Eq. 9 is the Moore-Penrose one.
+
+Note on Eq. 12-14: h = F0^T E N vanishes identically (W+ Q is E-orthogonal to the null
+space of W), so the QP is min mu^T N^T E N mu under the bounds, and the factor 1/2 printed
+in Eq. 13 does not change its solution. The null-space QP is solved by DAQP (a dual
+active-set solver for small dense QPs) through qpsolvers; ``direct_qp`` cross-checks it
+with a different solver (Clarabel, interior point) on the direct problem.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import qpsolvers
+import scipy.sparse as sp
+from scipy.optimize import linprog
+
+from .kinematics import generalized_force, jacobian, point_acceleration, rotation, scapula_rotation
+from ..core.muscles import MUSCLES
+from .parameters import Shoulder3DParameters
+from .wrapping import sphere_wrap
+
+QP_SOLVER = "daqp"
+CHECK_SOLVER = "clarabel"
+
+
+@dataclass
+class ArmState:
+    """Everything the recruitment needs at each of n frames (arrays lead with n).
+
+    The reaction on the humerus is ``rest_reaction - directions^T F``: linear in the muscle
+    forces F (Eq. 18)."""
+
+    Q: np.ndarray              # (n, 3) N m
+    W: np.ndarray              # (n, 3, 6) m
+    points: np.ndarray         # (n, 6, 3) m, where each muscle pulls the humerus (world)
+    directions: np.ndarray     # (n, 6, 3) unit, towards the origin side
+    wrapped: np.ndarray        # (n, 6) bool
+    rest_reaction: np.ndarray  # (n, 3) N, m a - m g of arm and hand
+    glenoid: np.ndarray        # (n, 3, 3) rows: superior, anterior, outward normal
+
+
+def scapula_angle(p: Shoulder3DParameters, theta, scapula=None) -> np.ndarray:
+    """The scapula's rotation about Y (rad): measured if given, else theta / (1 + rhythm)."""
+    return np.asarray(theta, dtype=float) / (1.0 + p.rhythm) if scapula is None else np.asarray(scapula, dtype=float)
+
+
+def glenoid_frame(p: Shoulder3DParameters, theta, scapula=None) -> np.ndarray:
+    """Rows: superior-inferior axis s, anterior-posterior axis a, and the outward normal n of
+    the glenoid face (from the glenoid towards the head), in the world frame, (..., 3, 3).
+    The face points laterally (+X), inclined inferiorly and posteriorly, and turns with the
+    scapula."""
+    from scipy.spatial.transform import Rotation
+
+    tilt = Rotation.from_euler("YZ", [np.radians(p.glenoid_inferior_deg), -np.radians(p.glenoid_posterior_deg)])
+    axes = scapula_rotation(scapula_angle(p, theta, scapula)) @ tilt.as_matrix()    # columns: tilted x (normal), y, z
+    return np.stack([axes[..., :, 2], axes[..., :, 1], axes[..., :, 0]], axis=-2)
+
+
+def arm_state(p: Shoulder3DParameters, q, qdot, qddot, scapula=None) -> ArmState:
+    """The frames' geometry and dynamics; ``scapula``: measured scapular rotations about Y
+    (rad, one per frame), else the rhythm. The scapula's own motion is not in the dynamics
+    (seed 000 moves only the origins with it)."""
+    q, qdot, qddot = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (q, qdot, qddot))
+    R = rotation(q)
+    sc = scapula_angle(p, q[:, 1], scapula)
+    S = scapula_rotation(sc)
+    origins = np.array([p.muscles[m].origin_mm for m in MUSCLES])          # (6, 3)
+    insertions = np.array([p.muscles[m].insertion_mm for m in MUSCLES])
+    radii = np.array([p.muscles[m].wrap_radius_mm for m in MUSCLES])
+    o = np.einsum("nij,mj->nmi", S, origins)
+    i = np.einsum("nij,mj->nmi", R, insertions)
+    wrapped, x, d = sphere_wrap(o, i, radii)
+    pts = x / 1000.0
+    B = np.swapaxes(np.cross(pts, d), -1, -2)                              # (n, 3, 6)
+    W = np.swapaxes(jacobian(q), -1, -2) @ B
+    g = np.array([0.0, 0.0, -p.gravity_m_s2])
+    # m a of arm and hand: a point's acceleration is linear in its distance on the axis
+    first_moment = p.arm_mass_kg * p.arm_com_m + p.hand_mass_kg * p.hand_distance_m
+    rest = point_acceleration(q, qdot, qddot, first_moment) - (p.arm_mass_kg + p.hand_mass_kg) * g
+    return ArmState(generalized_force(p, q, qdot, qddot), W, pts, d, wrapped, rest, glenoid_frame(p, q[:, 1], sc))
+
+
+def moment_arms(p: Shoulder3DParameters, q):
+    """B (3x6, m: world moment per newton of each muscle) and W = J^T B (3x6) at one pose."""
+    s = arm_state(p, q, np.zeros(3), np.zeros(3))
+    return np.swapaxes(np.cross(s.points[0], s.directions[0]), 0, 1), s.W[0]
+
+
+def muscle_geometry(p: Shoulder3DParameters, q):
+    """Per muscle at one pose: application point (m), unit direction, wrapped flag."""
+    s = arm_state(p, q, np.zeros(3), np.zeros(3))
+    return s.points[0], s.directions[0], s.wrapped[0]
+
+
+@dataclass
+class Frame:
+    forces: np.ndarray          # N, MUSCLES order
+    status: str                 # 'ok', or why the frame has no solution
+    solve_s: float
+    reaction: np.ndarray        # N, world: the force of the glenoid on the humerus
+    Q: np.ndarray               # N m
+    W: np.ndarray
+    bounded: bool = False       # the pseudo-inverse solution left the bounds: the QP ran
+
+
+def null_space_recruitment(W, Q, pcsa, fmax) -> tuple[np.ndarray, str, bool]:
+    """Eq. 9-17 for one frame: (forces, status, whether the bounded QP was needed)."""
+    Einv = np.diag(pcsa**2)
+    # at theta = 0 the Z-Y-Z angles are in gimbal lock (phi and psi turn about the same
+    # axis): W loses a rank and Q_phi = Q_psi; the Moore-Penrose inverse keeps Eq. 9 valid
+    Wplus = Einv @ W.T @ np.linalg.pinv(W @ Einv @ W.T, rcond=1e-10)
+    f0 = Wplus @ Q
+    if np.all(f0 >= 0) and np.all(f0 <= fmax):
+        return f0, "ok", False
+    _, s, vt = np.linalg.svd(W)
+    N = vt[int((s > 1e-10 * s[0]).sum()):].T
+    H = N.T @ (N / pcsa[:, None] ** 2)
+    A = np.vstack([N, -N])
+    b = np.concatenate([fmax - f0, f0])
+    mu = qpsolvers.solve_qp(H, np.zeros(N.shape[1]), A, b, solver=QP_SOLVER)
+    if mu is None or np.any(A @ mu > b + 1e-9 * fmax.max()):
+        return np.full(len(pcsa), np.nan), infeasibility(W, Q, fmax), True
+    return f0 + N @ mu, "ok", True
+
+
+def infeasibility(W, Q, fmax) -> str:
+    """Why no force distribution exists: the lines of action themselves (no F >= 0 gives
+    W F = Q) or the strength (it would need more than Fmax)."""
+    free = linprog(np.zeros(W.shape[1]), A_eq=W, b_eq=Q, bounds=(0, None), method="highs")
+    if free.status == 2:
+        return ("infeasible: no non-negative combination of the muscles balances the arm "
+                "(the lines of action cannot produce the required moment)")
+    return "infeasible: balancing the arm needs more than Fmax in some muscle"
+
+
+def recruit_state(p: Shoulder3DParameters, s: ArmState, k: int) -> Frame:
+    t0 = time.perf_counter()
+    forces, status, bounded = null_space_recruitment(s.W[k], s.Q[k], p.pcsa, p.fmax)
+    reaction = s.rest_reaction[k] - forces @ s.directions[k] if status == "ok" else np.full(3, np.nan)
+    return Frame(forces, status, time.perf_counter() - t0, reaction, s.Q[k], s.W[k], bounded)
+
+
+def recruit(p: Shoulder3DParameters, q, qdot, qddot) -> Frame:
+    """One frame, from the pose, velocities and accelerations."""
+    return recruit_state(p, arm_state(p, q, qdot, qddot), 0)
+
+
+def direct_qp(p: Shoulder3DParameters, q, qdot, qddot):
+    """min F^T E F subject to W F = Q and 0 <= F <= Fmax, solved directly (cross-check)."""
+    s = arm_state(p, q, qdot, qddot)
+    E = np.diag(1.0 / p.pcsa**2)
+    return qpsolvers.solve_qp(sp.csc_matrix(2 * E), np.zeros(6), A=sp.csc_matrix(s.W[0]), b=s.Q[0],
+                              lb=np.zeros(6), ub=p.fmax, solver=CHECK_SOLVER)
+
+
+def joint_reaction(p: Shoulder3DParameters, q, qdot, qddot, forces) -> np.ndarray:
+    """Eq. 18: R = m a - sum F_i - m g (arm and hand), the force on the humerus at the joint."""
+    s = arm_state(p, q, qdot, qddot)
+    return s.rest_reaction[0] - np.asarray(forces) @ s.directions[0]

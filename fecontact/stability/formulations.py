@@ -1,0 +1,140 @@
+"""Glenohumeral stability formulations of seed 002 (S5): their names, parameters and the
+functions of the joint force they use, in one place.
+
+The force is the one the humerus applies to the glenoid, split in the glenoid frame into
+the compression c (along the inward normal, towards the cavity; c > 0 is a stable,
+compressed joint) and the shear vector v in the glenoid plane, components (superior,
+anterior) in 3D and (superior,) in 2D. Its direction on the glenoid plane is v / c (the
+tangent of its angle to the normal; times the head-to-glenoid distance it is where the
+line of action meets the glenoid plane, seed 002 Eq. 15), and r_sc = |v| / c (Eq. 6).
+
+Polynomial limit L(beta) (SPEC section 5, from the seed's published code): beta is the
+polar angle of the direction on the glenoid plane measured from superior (beta = 0)
+towards anterior (beta = 90), inferior 180, posterior 270, in degrees 0..360. That
+orientation is the one that puts the fit's minima at the anterior (27 %) and posterior
+(30 %) rims and its maxima at superior (51 %) and inferior (53 %), as Lippitt and Matsen's
+concavity-compression tests have them.
+
+Curve penalty: the cavity is a sphere of radius R (R = (h^2/4 + s^2) / (2 s) = 101 mm for
+height h = 40 mm and depth s = 2 mm) whose centre lies on the glenoid axis, R - d_hg beyond
+the head centre (d_hg: head centre to cavity centre); alpha is the angle of the force to
+the cavity normal where its line of action meets the cavity (seed 002 Eqs. 16-17).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core import checks
+from ..errors import InputError
+
+FORMULATIONS = ("none", "point", "circle", "ellipse", "polynomial", "conditional", "planar", "curve")
+PERIMETERS = ("circle", "ellipse", "polynomial")
+POLYNOMIAL = (-5.430378773797311e-12, 5.880441464447251e-09, -2.309728860559176e-06,
+              3.899916118022262e-04, -0.024526120335986, 0.116047310713347, 50.915928515941545)
+
+
+@dataclass(frozen=True)
+class Stability:
+    """A formulation and its parameters. ``u``: penalty weight (conditional, planar,
+    curve). ``scale``: perimeter scale, multiplying every stability limit (circle, ellipse,
+    polynomial, and the conditional threshold). ``reserve_weight``: weight v of the squared
+    reserve moments (N m) beside the muscles' squared activations (seed 002 uses 10); None:
+    no reserves, frames without a muscle solution are reported infeasible."""
+
+    name: str = "none"
+    u: float = 3.0
+    scale: float = 1.0
+    circle_limit: float = 0.5
+    ellipse_si: float = 0.61
+    ellipse_ap: float = 0.34
+    glenoid_distance_mm: float = 25.0
+    glenoid_height_mm: float = 40.0
+    glenoid_depth_mm: float = 2.0
+    reserve_weight: float | None = 10.0
+
+    def __post_init__(self):
+        checks.choice("--stability", self.name, FORMULATIONS)
+        pos = dict(low=0.0, low_open=True)
+        checks.frozen_numbers(self, {"u": dict(low=0.0), "scale": pos, "circle_limit": pos, "ellipse_si": pos,
+                                     "ellipse_ap": pos, "glenoid_distance_mm": pos, "glenoid_height_mm": pos,
+                                     "glenoid_depth_mm": pos})
+        if self.reserve_weight is not None:
+            checks.frozen_numbers(self, {"reserve_weight": pos})
+        if self.curve_radius_mm <= self.glenoid_distance_mm:
+            raise InputError("glenoid_depth_mm", f"the cavity radius {self.curve_radius_mm:.3g} mm must exceed "
+                             f"the head-to-glenoid distance {self.glenoid_distance_mm:g} mm (use a shallower depth)")
+
+    @property
+    def curve_radius_mm(self) -> float:
+        return (self.glenoid_height_mm**2 / 4 + self.glenoid_depth_mm**2) / (2 * self.glenoid_depth_mm)
+
+    def replace(self, **changes) -> "Stability":
+        return dataclasses.replace(self, **changes)
+
+
+def polynomial_limit(beta_deg):
+    """L(beta) as a fraction, and dL/dbeta per degree."""
+    b = np.mod(np.asarray(beta_deg, dtype=float), 360.0)
+    c = np.asarray(POLYNOMIAL)
+    return np.polyval(c, b) / 100.0, np.polyval(np.polyder(c), b) / 100.0
+
+
+def direction_angle_deg(v):
+    """beta (degrees, 0..360) of a 3D direction (superior, anterior) on the glenoid plane;
+    in 2D (superior only) 0 for superior and 180 for inferior."""
+    v = np.asarray(v, dtype=float)
+    ant = v[..., 1] if v.shape[-1] > 1 else np.zeros(v.shape[:-1])
+    return np.mod(np.degrees(np.arctan2(ant, v[..., 0])), 360.0)
+
+
+def curve_tan2(r, s: Stability):
+    """tan^2(alpha) of Eq. 17 as a function of r = tan(theta), and its derivative over r
+    divided by r (finite at r = 0), for the spherical cavity of ``s``."""
+    R, d_hg = s.curve_radius_mm, s.glenoid_distance_mm
+    d = R - d_hg                                   # head centre to cavity centre of curvature
+    th = np.arctan(np.asarray(r, dtype=float))
+    c, sn = np.cos(th), np.sin(th)
+    root = np.sqrt(d * d * c * c - d * d + R * R)
+    h = -d * c + root                              # Eq. 16 with cos(theta') = -cos(theta)
+    dh = d * sn - d * d * c * sn / root
+    x = h * sn / R
+    alpha = th - np.arcsin(x)
+    dalpha = 1.0 - (dh * sn + h * c) / R / np.sqrt(1.0 - x * x)
+    t = np.tan(alpha)
+    dt2_dth = 2.0 * t / np.cos(alpha) ** 2 * dalpha
+    dth_dr = 1.0 / (1.0 + np.asarray(r) ** 2)
+    # near r = 0, alpha ~ k theta with k = 1 - d_hg / R, so d(tan^2)/dr / r -> 2 k^2
+    k = 1.0 - d_hg / R
+    with np.errstate(invalid="ignore", divide="ignore"):
+        g = np.where(np.abs(r) > 1e-8, dt2_dth * dth_dr / np.where(np.abs(r) > 1e-8, r, 1.0), 2 * k * k)
+    return t * t, g
+
+
+def perimeter_limit(name: str, v, s: Stability):
+    """The largest r_sc allowed along the direction of v by a perimeter (scaled)."""
+    v = np.asarray(v, dtype=float)
+    if name == "circle":
+        return np.full(v.shape[:-1], s.circle_limit * s.scale)
+    if name == "ellipse":
+        if v.shape[-1] == 1:
+            return np.full(v.shape[:-1], s.ellipse_si * s.scale)
+        n = np.linalg.norm(v, axis=-1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            cs, ca = v[..., 0] / n, v[..., 1] / n
+            lim = 1.0 / np.sqrt((cs / s.ellipse_si) ** 2 + (ca / s.ellipse_ap) ** 2)
+        return np.where(n > 0, lim, s.ellipse_ap) * s.scale
+    if name == "polynomial":
+        return polynomial_limit(direction_angle_deg(v))[0] * s.scale
+    raise ValueError(name)
+
+
+def inside(name: str, v, c, s: Stability, tol: float = 1e-6):
+    """Whether the direction v / c lies inside (or on) a perimeter."""
+    v, c = np.asarray(v, dtype=float), np.asarray(c, dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        r = np.linalg.norm(v, axis=-1) / c
+    return (c > 0) & (r <= perimeter_limit(name, v, s) * (1 + tol) + tol)

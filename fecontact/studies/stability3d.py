@@ -1,0 +1,43 @@
+"""Recruitment with a stability formulation over a 3D motion (frame by frame, each frame
+warm-started from the previous one) or a 2D abduction sweep: the per-frame table."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..shoulder3d.recruitment import arm_state
+from ..stability.frame import FrameProblem, frame_columns, solve_frame
+from ..shoulder3d.movements import Motion
+from ..shoulder3d.parameters import Shoulder3DParameters
+from ..stability.formulations import Stability
+from ..shoulder3d.motion_run import motion_columns
+
+
+def frame_problems(p: Shoulder3DParameters, motion: Motion):
+    s = arm_state(p, motion.q, motion.qdot, motion.qddot, motion.scapula)
+    return s, [FrameProblem.from_reaction(s.W[k], s.Q[k], p.fmax, s.rest_reaction[k], s.directions[k], s.glenoid[k])
+               for k in range(len(motion.t))]
+
+
+def run_stability_3d(p: Shoulder3DParameters, motion: Motion, stability: Stability, path: str = "auto"):
+    """(table, meta): time, angles, Q, muscle forces and % Fmax, reserves, reaction (thorax
+    and glenoid frames, %BW), direction on the glenoid plane, r_sc, inside flags, rotator
+    cuff share, solve time."""
+    t0 = time.perf_counter()
+    s, probs = frame_problems(p, motion)
+    frames, prev = [], None
+    for prob in probs:
+        fr = solve_frame(prob, stability, previous=prev, path=path)
+        frames.append(fr)
+        prev = fr.x if fr.success else prev
+    forces = np.array([f.forces for f in frames])
+    reaction = s.rest_reaction - np.einsum("nm,nmi->ni", forces, s.directions)
+    table = motion_columns(p, motion, s, forces, reaction)
+    table.update(frame_columns(frames, forces))
+    failed = [(float(motion.t[k]), f.message) for k, f in enumerate(frames) if not f.success]
+    meta = {"motion": motion.name, "stability": stability.name, "u": stability.u, "scale": stability.scale,
+            "reserve_weight": stability.reserve_weight, "path": path, "frames": len(motion.t),
+            "failed_frames": failed, "wall_s": time.perf_counter() - t0}
+    return table, meta
