@@ -22,6 +22,6 @@ for label, head, angles in (("BS, 1 deg output", "pinned", np.arange(0.0, 181.0,
     sweep = model.sweep(angles)
     wall = time.perf_counter() - t0
     its = [r["iterations"] for r in sweep.rows]
-    print(f"{label:42s}: {len(sweep.rows):3d}/{len(angles)} angles, {sweep.iterations:5d} Newton iterations "
+    print(f"{label:42s}: {len(sweep.rows):3d}/{len(angles)} angles, {sweep.nit:5d} Newton iterations "
           f"({np.mean(its):.1f} per converged angle, median {np.median(its):.0f}), {wall:6.1f} s, "
-          f"{1e3 * wall / max(sweep.iterations, 1):.1f} ms per iteration, {model.system.n} unknowns")
+          f"{1e3 * wall / max(sweep.nit, 1):.1f} ms per iteration, {model.system.n} unknowns")

@@ -11,7 +11,7 @@ import pytest
 from fecontact.cli.main import main
 from fecontact.io.files import read_table
 from fecontact.core.joint_force import BASE_COLUMNS, columns_for
-from fecontact.studies.sweep import SWEEP_FILES
+from fecontact.cli.outputs import SWEEP_FILES
 
 import appendix_a_reference as ref
 

@@ -135,7 +135,7 @@ def main(out: Path, quick: bool):
          f"{np.nanmax(np.abs(ac['contact_angle_deg'] - alg['contact_angle_deg'])[(angles >= 10) & (angles <= 170)]):.2f} deg", ""),
         ("BS vs algebraic, F_MD and F_GH, 3-180 deg", "0.1 %",
          f"{100 * np.nanmax(np.abs(bs['F_GH_N'] - alg['F_GH_N'])[angles >= 3] / alg['F_GH_N'][angles >= 3]):.4f} % (F_GH)", "see fecontact validate"),
-        ("Newton iterations, BS whole range", "50 (Abaqus)", f"{bs_sweep.iterations} at {step:g} deg output", "prescribed-angle steps, see README"),
+        ("Newton iterations, BS whole range", "50 (Abaqus)", f"{bs_sweep.nit} at {step:g} deg output", "prescribed-angle steps, see README"),
         ("superior translation 0 to 30 deg (mm)", "2.5", f"{y[30.0] - y[first]:.2f} (from {first:g} deg)",
          "no equilibrium below ~3 deg: the head hangs on nothing there"),
         ("head centre at 30 deg (mm)", "+0.5", f"{y[30.0]:+.2f}", ""),

@@ -254,6 +254,7 @@ def _cmd_study(args) -> int:
     from ..io.config import load_fe_parameters
     from ..io.files import ensure_dir, prepare_output
     from ..studies.sweep import sweep_angles
+    from . import outputs
 
     if args.name == "stability":
         return _study_stability(args)
@@ -261,25 +262,30 @@ def _cmd_study(args) -> int:
     params = load_parameters(args.config) if args.config else ShoulderParameters()
     fe = load_fe_parameters(args.config) if args.config else None
     if args.name == "coupling":
-        from ..studies.stability_coupling import COUPLING_FILES, write_coupling
+        from ..studies.stability_coupling import coupling_study
 
         names = [n for n in args.formulations.split(",") if n]
         bad = [n for n in names if n not in FORMULATIONS]
         if bad or not names:
             raise InputError("--formulations", f"{bad[0] if bad else args.formulations!r} is not one of "
                              f"{', '.join(FORMULATIONS)}")
-        out = ensure_dir(prepare_output(args.out, COUPLING_FILES, args.force))
-        rows = write_coupling(out, names, angles, params, fe)
-        print(f"{len(rows)} formulations coupled with the AC model; written to {out}")
+        out = prepare_output(args.out, outputs.COUPLING_FILES, args.force)
+        res = coupling_study(names, angles, params, fe)
+        outputs.save_coupling(ensure_dir(out), res)
+        print("\n".join(res.lines))
+        print(f"{len(names)} formulations coupled with the AC model; written to {out}")
         return EXIT_OK
     from ..studies.ac_studies import deficiency_study, load_study
 
-    files = {"deficiency": ("deficiency.csv", "deficiency.png"), "load": ("load.csv", "load.png")}[args.name]
-    out = ensure_dir(prepare_output(args.out, files, args.force))
+    files = outputs.DEFICIENCY_FILES if args.name == "deficiency" else outputs.LOAD_FILES
+    out = prepare_output(args.out, files, args.force)
     if args.name == "deficiency":
-        deficiency_study(out, angles, params, fe)
+        res = deficiency_study(angles, params, fe)
+        outputs.save_deficiency(ensure_dir(out), res)
     else:
-        load_study(out, angles, params=params, fe=fe)
+        res = load_study(angles, params=params, fe=fe)
+        outputs.save_load(ensure_dir(out), res)
+    print("\n".join(res.lines))
     print(f"written to {out}")
     return EXIT_OK
 
@@ -287,7 +293,8 @@ def _cmd_study(args) -> int:
 def _study_stability(args) -> int:
     from ..io.files import ensure_dir, prepare_output
     from ..shoulder3d.orthoload import TASKS
-    from ..studies.stability_study import STUDY_FILES, write_study
+    from ..studies.stability_study import run_study
+    from . import outputs
 
     tasks = [t for t in args.tasks.split(",") if t]
     bad = [t for t in tasks if t not in TASKS]
@@ -295,13 +302,13 @@ def _study_stability(args) -> int:
         raise InputError("--tasks", f"{bad[0] if bad else args.tasks!r} is not one of {', '.join(TASKS)}")
     if args.every < 1:
         raise InputError("--every", f"{args.every} not allowed: use 1 or more")
-    out = ensure_dir(prepare_output(args.out, STUDY_FILES, args.force))
+    out = prepare_output(args.out, outputs.STABILITY_FILES, args.force)
 
     def echo(task, label, row):
         print(f"  {task:9s} {label:26s} RMSE {row['rmse_BW_pct']:6.1f} %BW, {row['task_s']:5.2f} s", flush=True)
-    rows = write_study(out, tuple(tasks), not args.no_sensitivity, echo, args.every)
-    best = {t: min((r for r in rows if r["task"] == t), key=lambda r: r["rmse_BW_pct"]) for t in tasks}
-    for t, r in best.items():
+    res = run_study(tuple(tasks), not args.no_sensitivity, echo, args.every)
+    outputs.save_stability_study(ensure_dir(out), res)
+    for t, r in outputs.best_rows(res.parts["rows"], tasks).items():
         print(f"{t}: lowest magnitude RMSE {r['rmse_BW_pct']:.1f} %BW ({r['formulation']})")
     print(f"written to {out}")
     return EXIT_OK
@@ -414,38 +421,43 @@ def _cmd_verify(args) -> int:
 
 def _cmd_validate(args) -> int:
     from ..io.files import ensure_dir, prepare_output
-    from ..studies.validate_bs import run_validation
     from ..studies.sweep import sweep_angles
+    from ..studies.validate_bs import run_validation
+    from . import outputs
 
     angles = sweep_angles(0.0, 180.0, args.step)
-    out = ensure_dir(prepare_output(args.out, ("validate.csv", "validate.md", "validate.json"), args.force))
-    summary = run_validation(out, angles)
-    ok = all(v["success"] for k, v in summary.items() if k != "refinement")
+    out = prepare_output(args.out, outputs.VALIDATION_FILES, args.force)
+    res = run_validation(angles)
+    outputs.save_validation(ensure_dir(out), res)
+    print("\n".join(res.lines))
     print(f"written to {out}")
-    return EXIT_OK if ok else EXIT_SOLVER
+    return EXIT_OK if res.success else EXIT_SOLVER
 
 
 def _cmd_sweep(args) -> int:
     from ..io.files import prepare_output
-    from ..studies.sweep import SWEEP_FILES, run_sweep, summary, sweep_angles, write_sweep
+    from ..io.reports import sweep_summary
+    from ..studies.sweep import run_sweep, sweep_angles
+    from . import outputs
 
     t0 = time.perf_counter()
     angles = sweep_angles(args.start, args.stop, args.step)
     if args.reverse:
         angles = angles[::-1]
     params = _parameters(args)
-    prepare_output(args.out, SWEEP_FILES, args.force)     # refuse before computing
+    prepare_output(args.out, outputs.SWEEP_FILES, args.force)     # refuse before computing
     fe = _fe_parameters(args)
     if args.fields and args.model == "algebraic":
         raise InputError("--fields", "field output needs a finite-element model (--model bs or ac)")
-    table, meta = run_sweep(args.model, params, angles, fe, progress=sys.stderr.isatty(),
-                            fields_dir=args.out if args.fields else None)
-    meta["command"] = " ".join(["fecontact"] + sys.argv[1:])
-    out = write_sweep(args.out, args.model, table, meta, figures=not args.no_figures,
-                      force=args.force)
-    print(summary(args.model, table), end="")
+    res = run_sweep(args.model, params, angles, fe, progress=sys.stderr.isatty())
+    if args.fields:
+        outputs.save_fields(args.out, res)
+    res.meta["command"] = " ".join(["fecontact"] + sys.argv[1:])
+    out = outputs.save_sweep(args.out, res, figures=not args.no_figures, force=args.force)
+    print(sweep_summary(args.model, res.table() if res.columns else {}), end="")
     print(f"written to {out} in {time.perf_counter() - t0:.2f} s")
-    if not meta.get("success", True):
+    meta = res.meta
+    if not res.success:
         if meta.get("only_known_limits"):
             print(f"note: no solution at {', '.join(f'{a:g}' for a in meta['unsolved_deg'])} deg, the "
                   "model's known limits (no equilibrium in the socket at the lowest angles; slack "

@@ -16,6 +16,8 @@ from typing import Any, Callable
 import numpy as np
 import scipy.sparse.linalg as spla
 
+from ..result import Result
+
 
 @dataclass
 class NewtonOptions:
@@ -38,13 +40,18 @@ class NewtonOptions:
 
 
 @dataclass
-class NewtonResult:
-    x: np.ndarray
-    success: bool
-    message: str
-    nit: int
-    residuals: list = field(default_factory=list)   # weighted max-norm per iteration
-    increments: list = field(default_factory=list)  # max |du| per iteration
+class NewtonResult(Result):
+    """One Newton solve: the state ``x``, the weighted residual max-norm per iteration
+    (``residuals``, the first one at the start) and the max |du| per iteration."""
+
+    x: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    residuals: list = field(default_factory=list)
+    increments: list = field(default_factory=list)
+
+
+def _newton_result(x, success: bool, message: str, nit: int, residuals=(), increments=()) -> NewtonResult:
+    return NewtonResult(success=success, message=message, nit=nit, x=x, residuals=list(residuals),
+                        increments=list(increments))
 
 
 def newton(system, u0, step, options: NewtonOptions | None = None,
@@ -59,15 +66,15 @@ def newton(system, u0, step, options: NewtonOptions | None = None,
     norm = float(np.max(np.abs(w * r[free]))) if free.size else 0.0
     hist.append(norm)
     if not np.isfinite(norm):
-        return NewtonResult(u, False, "residual is not finite at the start", 0, hist, incs)
+        return _newton_result(u, False, "residual is not finite at the start", 0, hist, incs)
     for it in range(1, opt.max_iter + 1):
         kff = k[free][:, free].tocsc()
         try:
             du = spla.spsolve(kff, -r[free])
         except RuntimeError as err:                       # exactly singular factor
-            return NewtonResult(u, False, f"singular Jacobian ({err})", it - 1, hist, incs)
+            return _newton_result(u, False, f"singular Jacobian ({err})", it - 1, hist, incs)
         if not np.all(np.isfinite(du)):
-            return NewtonResult(u, False, "singular Jacobian (non-finite Newton step)", it - 1, hist, incs)
+            return _newton_result(u, False, "singular Jacobian (non-finite Newton step)", it - 1, hist, incs)
         big = np.max(np.abs(du)) if du.size else 0.0
         scale = min(1.0, opt.max_step / big) if big > 0 else 1.0
         merit0 = norm
@@ -81,16 +88,16 @@ def newton(system, u0, step, options: NewtonOptions | None = None,
             scale *= 0.5
         else:
             if not np.isfinite(n_t) or n_t > 10 * merit0:
-                return NewtonResult(u, False, f"line search failed (residual {merit0:.3g})", it, hist, incs)
+                return _newton_result(u, False, f"line search failed (residual {merit0:.3g})", it, hist, incs)
         u, r, k, norm = trial, r_t, k_t, n_t
         hist.append(norm)
         incs.append(scale * big)
         if it >= opt.stall_iterations and norm > hist[0]:
-            return NewtonResult(u, False, f"diverging: residual {norm:.3g} N after {it} iterations, "
+            return _newton_result(u, False, f"diverging: residual {norm:.3g} N after {it} iterations, "
                                 f"above the initial {hist[0]:.3g} N", it, hist, incs)
         if norm <= opt.atol and (opt.utol is None or scale * big <= opt.utol):
-            return NewtonResult(u, True, "converged", it, hist, incs)
-    return NewtonResult(u, False, f"no convergence in {opt.max_iter} iterations "
+            return _newton_result(u, True, "converged", it, hist, incs)
+    return _newton_result(u, False, f"no convergence in {opt.max_iter} iterations "
                         f"(residual {norm:.3g} N)", opt.max_iter, hist, incs)
 
 
@@ -113,7 +120,7 @@ class StepRecord:
     target: float
     x: np.ndarray
     converged: bool
-    iterations: int               # Newton iterations spent reaching this target
+    nit: int                      # Newton iterations spent reaching this target
     increments: int               # sub-increments (successful solves) used
     residuals: list
     message: str = ""
@@ -121,18 +128,20 @@ class StepRecord:
 
 
 @dataclass
-class MarchResult:
-    steps: list                   # converged targets, in order
-    success: bool
-    message: str
+class MarchResult(Result):
+    """A march: the converged targets in order (``steps``); ``nit`` counts the Newton
+    iterations of the converged targets (with their cut-back attempts), and
+    ``wasted_iterations`` those spent on the target that could not be reached."""
+
+    steps: list = field(default_factory=list)
     failed_at: float | None = None
     failure: NewtonResult | None = None
-    wasted_iterations: int = 0    # spent on the target that could not be reached
+    wasted_iterations: int = 0
 
-    @property
-    def iterations(self) -> int:
-        """Newton iterations of the converged targets (including their cut-back attempts)."""
-        return sum(s.iterations for s in self.steps)
+
+def _march_result(steps, success: bool, message: str, failed_at=None, failure=None, wasted: int = 0) -> MarchResult:
+    return MarchResult(success=success, message=message, nit=sum(s.nit for s in steps), steps=steps,
+                       failed_at=failed_at, failure=failure, wasted_iterations=wasted)
 
 
 def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Callable,
@@ -196,13 +205,13 @@ def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Cal
             if not res.success:
                 frac *= 0.5
                 if gap == 0.0 or frac < opt.min_fraction:
-                    return MarchResult(steps, False, f"at {t_try:g}: {res.message} (increment cut "
+                    return _march_result(steps, False, f"at {t_try:g}: {res.message} (increment cut "
                                        f"back to {frac * 2 * abs(gap):.3g} without convergence)",
                                        t_try, res, nit)
                 continue
             reason = check(res.x, t_try) if check else None
             if reason:
-                return MarchResult(steps, False, f"at {t_try:g}: {reason}", t_try, res, nit)
+                return _march_result(steps, False, f"at {t_try:g}: {reason}", t_try, res, nit)
             nsub += 1
             t_cur, u_cur = t_try, res.x
             history = (history + [(t_cur, u_cur)])[-3:]
@@ -215,7 +224,7 @@ def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Cal
         if on_step:
             on_step(rec)
         t_prev, u_prev = t_cur, u_cur
-    return MarchResult(steps, True, "all targets converged")
+    return _march_result(steps, True, "all targets converged")
 
 
 def _solve_with_fallback(system, guess, step, fallback, options, anchor_updates: int = 4):
@@ -225,7 +234,7 @@ def _solve_with_fallback(system, guess, step, fallback, options, anchor_updates:
     stabilised solution. Returns (result, the step object of the kept solution, iterations)."""
     stabilized = fallback(guess)
     if stabilized is None:                                # not applicable here
-        return NewtonResult(guess, False, "no stabilised retry for this state", 0), step, 0
+        return _newton_result(guess, False, "no stabilised retry for this state", 0), step, 0
     res = newton(system, guess, stabilized, options)
     nit = res.nit
     if not res.success:

@@ -18,9 +18,8 @@ import tomli_w
 from ..errors import InputError
 from ..shoulder2d.fe_parameters import FEParameters
 from ..core.muscles import MUSCLES
-from ..shoulder2d.parameters import ShoulderParameters
+from ..shoulder2d.parameters import ShoulderParameters, parameters_to_mapping
 
-_SCALARS = [f.name for f in dataclasses.fields(ShoulderParameters) if f.name != "muscles"]
 
 
 SECTIONS = ("fe", "s4")
@@ -100,19 +99,6 @@ def load_fe_parameters(path) -> FEParameters:
         return fe_parameters_from_mapping(data.get("fe", {}))
     except InputError as err:
         raise InputError(f"{path}: {err.field}", err.problem) from None
-
-
-def parameters_to_mapping(params: ShoulderParameters) -> dict:
-    """A TOML-ready mapping of every parameter (round-trips through the loader)."""
-    out = {k: getattr(params, k) for k in _SCALARS}
-    out["muscles"] = {}
-    for name, m in params.muscles.items():
-        d = {"origin_mm": list(m.origin_mm), "insertion_mm": list(m.insertion_mm), "ratio": m.ratio}
-        if m.wrap_radius_mm is not None:
-            d["wrap_radius_mm"] = m.wrap_radius_mm
-            d["wrap_sense"] = m.wrap_sense
-        out["muscles"][name] = d
-    return out
 
 
 def read_toml(path) -> dict:

@@ -25,6 +25,7 @@ from ..fe.points import PointSet
 from ..fe.ratio_element import RatioElement
 from ..fe.solver import MarchOptions, NewtonOptions, StepRecord, march, newton
 from ..fe.truss import Truss
+from ..result import Result
 from .fe_parameters import FEParameters
 from ..core.geometry import rotate, unit
 from .loads import gravity_direction
@@ -259,8 +260,11 @@ class ShoulderFE:
         from the stress-free state at 0 degrees. Stops at the first angle that cannot be
         solved; every converged angle is kept. With a free head, see ``sweep_free``."""
         if self.head == "free":
-            return self.sweep_free(np.asarray(alpha_deg, dtype=float), on_step)
-        return self._march_sweep(np.asarray(alpha_deg, dtype=float), self.system, self.u0, 0.0, on_step)
+            result = self.sweep_free(np.asarray(alpha_deg, dtype=float), on_step)
+        else:
+            result = self._march_sweep(np.asarray(alpha_deg, dtype=float), self.system, self.u0, 0.0, on_step)
+        result.body_weight_N = self.params.body_weight_N
+        return result
 
     def _march_sweep(self, alpha_deg, system, u0, start, on_step=None, check=True) -> "FESweep":
         fe = self.fe
@@ -272,7 +276,7 @@ class ShoulderFE:
 
         def record(rec: StepRecord):
             out = self.outputs(rec.x, rec.target, rec.step)
-            out.update(iterations=rec.iterations, increments=rec.increments, converged=True)
+            out.update(iterations=rec.nit, increments=rec.increments, converged=True)
             rows.append(out)
             if on_step:
                 on_step(out)
@@ -280,7 +284,7 @@ class ShoulderFE:
         res = march(system, alpha_deg, u0, self.step, lambda u, t: u, opts, march_opts,
                     on_step=record, start=start, check=self.check if check else None,
                     fallback=self.stabilized_step)
-        return FESweep(rows, res.success, res.message, res.failed_at, res.iterations + res.wasted_iterations,
+        return _fe_sweep(rows, res.success, res.message, res.failed_at, res.nit + res.wasted_iterations,
                        time.perf_counter() - t0, [r.x for r in res.steps])
 
     def sweep_free(self, alpha_deg, on_step=None) -> "FESweep":
@@ -301,8 +305,8 @@ class ShoulderFE:
                         fixed=np.concatenate([self.system.fixed, self.humerus[:2]]), weights=self.system.weights)
         pre = self._march_sweep(np.array([seed]), pinned, self.u0, 0.0, check=False)
         if not pre.success:
-            return FESweep([], False, f"the ball-socket start at {seed:g} deg failed: {pre.message}",
-                           seed, pre.iterations, time.perf_counter() - t0)
+            return _fe_sweep([], False, f"the ball-socket start at {seed:g} deg failed: {pre.message}",
+                           seed, pre.nit, time.perf_counter() - t0)
         u = pre.states[-1].copy()
         f_gh = pinned.residual(u, self.step(seed))[self.humerus[:2]]      # the pin's reaction
         # release: a spring holds the head at the pin while the contact takes over: move the
@@ -316,19 +320,19 @@ class ShoulderFE:
         # the contact is taking over from the spring: a careful line search, more patience
         opts = NewtonOptions(atol=self.fe.newton_atol_N, max_iter=max(60, self.fe.newton_max_iter),
                              accept_growth=10.0, stall_iterations=30)
-        its = pre.iterations
+        its = pre.nit
         for k in RELEASE_STIFFNESS_N_PER_MM:
             step = FEStep(base.alpha_deg, base.alpha_gh, base.alpha_st, release_anchor=anchor,
                           release_N_per_mm=k)
             res = newton(self.system, u, step, opts)
             its += res.nit
             if not res.success:
-                return FESweep([], False, f"releasing the head into contact at {seed:g} deg failed "
+                return _fe_sweep([], False, f"releasing the head into contact at {seed:g} deg failed "
                                f"(holding spring {k:g} N/mm): {res.message}", seed, its,
                                time.perf_counter() - t0)
             u = res.x
         up = self._march_sweep(sorted_a[sorted_a >= seed], self.system, u, seed)
-        rows, states, its = list(up.rows), list(up.states), its + up.iterations
+        rows, states, its = list(up.rows), list(up.states), its + up.nit
         success, failed = up.success, up.failed_at
         messages = [] if up.success else [f"upward from {seed:g} deg: {up.message}"]
         below = sorted_a[sorted_a < seed][::-1]
@@ -336,7 +340,7 @@ class ShoulderFE:
             down = self._march_sweep(below, self.system, up.states[0], seed)
             rows += down.rows
             states += down.states
-            its += down.iterations
+            its += down.nit
             if not down.success:
                 success, failed = False, down.failed_at if failed is None else failed
                 lowest = down.rows[-1]["alpha_deg"] if down.rows else seed
@@ -348,7 +352,7 @@ class ShoulderFE:
         pos = {float(a): k for k, a in enumerate(alpha_deg)}
         ranked = sorted(zip(rows, states), key=lambda rs: pos.get(float(rs[0]["alpha_deg"]), 0))
         rows, states = [r for r, _ in ranked], [s for _, s in ranked]
-        return FESweep(rows, success, "; ".join(messages) if not success else "all targets converged",
+        return _fe_sweep(rows, success, "; ".join(messages) if not success else "all targets converged",
                        failed, its, time.perf_counter() - t0, states)
 
     def check(self, u, alpha_deg) -> str | None:
@@ -359,23 +363,26 @@ class ShoulderFE:
 
 
 @dataclass
-class FESweep:
-    """Converged rows (dicts of outputs), ``success`` and ``message`` (where and why it
-    stopped), the angle it failed at, total Newton iterations, wall time, states."""
+class FESweep(Result):
+    """A finite-element sweep: the converged ``rows`` (dicts of outputs), the angle it
+    failed at, the converged states; ``message`` says where and why it stopped, ``nit``
+    counts every Newton iteration, ``timings["solve"]`` the wall time."""
 
-    rows: list
-    success: bool
-    message: str
-    failed_at: float | None
-    iterations: int
-    wall_s: float
+    rows: list = field(default_factory=list)
+    failed_at: float | None = None
     states: list = field(repr=False, default_factory=list)
+    body_weight_N: float = 750.0
 
-    def table(self, body_weight_N: float, requested=None) -> dict:
-        """The SPEC section 6 columns (plus FE columns) as arrays; with ``requested``
+    @property
+    def wall_s(self) -> float:
+        return self.timings.get("solve", 0.0)
+
+    def table(self, body_weight_N: float | None = None, requested=None) -> dict:
+        """The result-table columns (plus FE columns) as arrays; with ``requested``
         angles, one row per requested angle, NaN and converged = 0 where none converged."""
         from ..core.joint_force import gh_columns
 
+        body_weight_N = self.body_weight_N if body_weight_N is None else body_weight_N
         if not self.rows:
             return {}
         if requested is not None:
@@ -392,6 +399,11 @@ class FESweep:
             if k in self.rows[0]:
                 t[k] = col(k)
         return t
+
+
+def _fe_sweep(rows, success: bool, message: str, failed_at, nit: int, wall_s: float, states=()) -> FESweep:
+    return FESweep(success=success, message=message, nit=nit, timings={"solve": wall_s}, rows=list(rows),
+                   failed_at=failed_at, states=list(states))
 
 
 def _fill_requested(table: dict, requested) -> dict:

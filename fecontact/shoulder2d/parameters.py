@@ -134,3 +134,16 @@ class ShoulderParameters:
 
     def replace(self, **changes) -> "ShoulderParameters":
         return dataclasses.replace(self, **changes)
+
+
+def parameters_to_mapping(params: ShoulderParameters) -> dict:
+    """A TOML-ready mapping of every parameter (round-trips through the loader)."""
+    out = {f.name: getattr(params, f.name) for f in dataclasses.fields(params) if f.name != "muscles"}
+    out["muscles"] = {}
+    for name, m in params.muscles.items():
+        d = {"origin_mm": list(m.origin_mm), "insertion_mm": list(m.insertion_mm), "ratio": m.ratio}
+        if m.wrap_radius_mm is not None:
+            d["wrap_radius_mm"] = m.wrap_radius_mm
+            d["wrap_sense"] = m.wrap_sense
+        out["muscles"][name] = d
+    return out

@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from ..io.files import write_table
+from ..result import StudyResult
 from .stability2d import fmax_2d, recruit_2d
 from ..core.muscles import MUSCLES
 from ..shoulder2d.parameters import ShoulderParameters
@@ -23,7 +23,6 @@ from ..stability.formulations import Stability
 from .ac_studies import ac_sweep
 
 MIN_MD_FRACTION = 0.02
-COUPLING_FILES = ("coupling.csv", "coupling_summary.csv", "coupling.png")
 
 
 def ratio_schedule(table, fmax):
@@ -55,14 +54,19 @@ def couple(name: str, angles, params: ShoulderParameters | None = None, fe=None)
     return rigid, table, info
 
 
-def write_coupling(out, names, angles, params=None, fe=None, echo=print) -> list[dict]:
-    from ..plotting.stability import plot_coupling
-
-    rows, curves = [], {}
-    long = {k: [] for k in ("formulation", "alpha_deg", "rigid_contact_angle_deg", "fe_contact_angle_deg",
-                             "translation_mm", "rigid_F_GH_N", "fe_F_GH_N", "converged")}
+def coupling_study(names, angles, params=None, fe=None) -> StudyResult:
+    """Each formulation's 2D recruitment driving the AC model. ``table()``: every
+    formulation and angle, long form; ``parts``: ``rows`` (one summary dict per
+    formulation), ``summary`` (the same as columns) and ``curves`` ({name: (rigid table,
+    FE table, indices of the FE angles in the rigid table)})."""
+    t0 = time.perf_counter()
+    rows, curves, lines, ok_all = [], {}, [], True
+    long: dict[str, list] = {k: [] for k in ("formulation", "alpha_deg", "rigid_contact_angle_deg",
+                                              "fe_contact_angle_deg", "translation_mm", "rigid_F_GH_N",
+                                              "fe_F_GH_N", "converged")}
     for k, name in enumerate(names):
         rigid, table, info = couple(name, angles, params, fe)
+        ok_all = ok_all and info["success"]
         idx = np.searchsorted(rigid["alpha_deg"], info["angles"])
         ok = table["converged"] > 0
         d_beta = table["contact_angle_deg"][ok] - rigid["contact_angle_deg"][idx][ok]
@@ -81,11 +85,9 @@ def write_coupling(out, names, angles, params=None, fe=None, echo=print) -> list
                    "converged": table["converged"]}
         for key, values in columns.items():
             long[key].extend(values)
-        echo(f"{name:11s} {row['converged']}/{row['angles']} angles, contact angle FE - rigid up to "
-             f"{row['max_abs_contact_angle_difference_deg']:.2f} deg, |translation| up to {row['max_abs_translation_mm']:.2f} mm"
-             + ("" if info["success"] else f" ({info['message'][:100]})"))
-    write_table(out / "coupling.csv", long, list(long))
+        lines.append(f"{name:11s} {row['converged']}/{row['angles']} angles, contact angle FE - rigid up to "
+                     f"{row['max_abs_contact_angle_difference_deg']:.2f} deg, |translation| up to "
+                     f"{row['max_abs_translation_mm']:.2f} mm" + ("" if info["success"] else f" ({info['message'][:100]})"))
     summary = {k: [r[k] for r in rows] for k in rows[0] if k != "name"}
-    write_table(out / "coupling_summary.csv", summary, list(summary))
-    plot_coupling(curves, out / "coupling.png")
-    return rows
+    return StudyResult(ok_all, "solved" if ok_all else "some angles unsolved", 0, {"solve": time.perf_counter() - t0},
+                       "coupling", long, {"rows": rows, "summary": summary, "curves": curves}, lines=lines)

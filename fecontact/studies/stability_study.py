@@ -10,7 +10,9 @@ import time
 
 import numpy as np
 
-from ..shoulder3d.orthoload import TASKS, measured, subject_parameters, task_motion
+from ..result import StudyResult
+from ..shoulder3d.orthoload import (BODY_WEIGHT_N, DUMBBELL_KG, LOWPASS_HZ, TASKS, measured,
+                                     subject_parameters, task_motion)
 from ..stability.formulations import FORMULATIONS, Stability, perimeter_limit
 from .stability3d import run_stability_3d
 
@@ -63,10 +65,13 @@ def variants(sensitivity: bool = True, formulations=FORMULATIONS):
 
 def run_study(tasks=tuple(TASKS), sensitivity: bool = True, on_run=None, every: int = 1, params=None,
               formulations=FORMULATIONS):
-    """(summary rows, {task: {label: table}}, {task: Measured}); ``every``: use every n-th
+    """The study: ``table()`` one row per task and variant (``SUMMARY_COLUMNS``);
+    ``parts``: ``rows`` (the same as dicts), ``tables`` ({task: {label: per-frame table}})
+    and ``measured`` ({task: Measured}). ``every``: use every n-th
     kinematic frame (quick looks; the published comparison uses every frame); ``params``:
     the subject's 3D parameters (default: seed 000 scaled to S8R)."""
     p = params or subject_parameters()
+    t_start = time.perf_counter()
     rows, tables, meas_all = [], {}, {}
     for task in tasks:
         motion = task_motion(task, every)
@@ -84,7 +89,12 @@ def run_study(tasks=tuple(TASKS), sensitivity: bool = True, on_run=None, every: 
             rows.append(row)
             if on_run:
                 on_run(task, label, row)
-    return rows, tables, meas_all
+    meta = {"tasks": list(tasks), "body_weight_N": BODY_WEIGHT_N, "dumbbell_kg": DUMBBELL_KG,
+            "lowpass_hz": LOWPASS_HZ, "sensitivity": sensitivity, "every": every}
+    solved = all(r["solved"] == r["frames"] for r in rows)
+    return StudyResult(solved, "every frame solved" if solved else "some frames unsolved", 0,
+                       {"solve": time.perf_counter() - t_start}, "stability", summary_table(rows),
+                       {"rows": rows, "tables": tables, "measured": meas_all}, meta)
 
 
 def label_of(st: Stability) -> str:
@@ -98,57 +108,3 @@ def label_of(st: Stability) -> str:
 
 def summary_table(rows) -> dict:
     return {c: np.array([r[c] for r in rows]) for c in SUMMARY_COLUMNS}
-
-
-STUDY_FILES = ("stability_summary.csv", "stability_summary.md", "stability.json", "magnitude.png", "errors.png",
-               "sensitivity.png") + tuple(f"direction_{t}.png" for t in TASKS) + tuple(f"frames_{t}.csv" for t in TASKS)
-
-
-def write_study(out, tasks=tuple(TASKS), sensitivity: bool = True, on_run=None, every: int = 1) -> list[dict]:
-    """Run the study and write its table, per-frame tables, summary and figures into out."""
-    from .._version import __version__
-    from ..io.files import write_json, write_table
-    from ..shoulder3d.orthoload import BODY_WEIGHT_N, DUMBBELL_KG, LOWPASS_HZ
-    from ..plotting.stability import plot_directions, plot_errors, plot_magnitudes, plot_sensitivity
-
-    t0 = time.perf_counter()
-    rows, tables, meas_all = run_study(tasks, sensitivity, on_run, every)
-    write_table(out / "stability_summary.csv", summary_table(rows), SUMMARY_COLUMNS)
-    d_mm = Stability().glenoid_distance_mm
-    for task in tasks:
-        meas = meas_all[task]
-        frames = {"time_s": meas.t, "measured_BW_pct": 100 * meas.magnitude / BODY_WEIGHT_N,
-                  "measured_si": meas.direction[:, 0], "measured_ap": meas.direction[:, 1]}
-        for label, t in tables[task].items():
-            key = label.replace(" ", "").replace("(", "_").replace(")", "").replace(",", "_").replace("=", "")
-            frames[f"{key}_BW_pct"] = 100 * t["R_BW"]
-            frames[f"{key}_si"], frames[f"{key}_ap"] = t["direction_si"], t["direction_ap"]
-        write_table(out / f"frames_{task}.csv", frames, list(frames))
-        plot_directions(tables[task], meas, out / f"direction_{task}.png",
-                        f"{task} raise: GH force direction on the glenoid plane", d_mm)
-    plot_magnitudes(tables, meas_all, out / "magnitude.png", BODY_WEIGHT_N)
-    plot_errors(rows, out / "errors.png")
-    if sensitivity:
-        plot_sensitivity(tables[tasks[0]], meas_all[tasks[0]], out / "sensitivity.png",
-                         f"sensitivity, {tasks[0]} raise", BODY_WEIGHT_N, d_mm)
-    (out / "stability_summary.md").write_text(markdown(rows))
-    write_json(out / "stability.json", {"version": __version__, "tasks": list(tasks), "body_weight_N": BODY_WEIGHT_N,
-                                        "dumbbell_kg": DUMBBELL_KG, "lowpass_hz": LOWPASS_HZ,
-                                        "wall_s": time.perf_counter() - t0, "sensitivity": sensitivity,
-                                        "every": every})
-    return rows
-
-
-def markdown(rows) -> str:
-    lines = ["| task | formulation | RMSE (%BW) | max over / under (%BW) | peak / measured (%BW) | mean direction "
-             "(si, ap) / measured | inside circle | on perimeter | rotator cuff share | max reserve (N m) | "
-             "ms per frame |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for r in rows:
-        label = label_of(Stability(r["formulation"], u=r["u"], scale=r["scale"]))
-        lines.append(f"| {r['task']} | {label} | {r['rmse_BW_pct']:.1f} | {r['max_over_BW_pct']:+.1f} / "
-                     f"{r['max_under_BW_pct']:+.1f} | {r['peak_BW_pct']:.0f} / {r['measured_peak_BW_pct']:.0f} | "
-                     f"({r['mean_si']:+.2f}, {r['mean_ap']:+.2f}) / ({r['measured_mean_si']:+.2f}, "
-                     f"{r['measured_mean_ap']:+.2f}) | {100 * r['inside_circle']:.0f} % | "
-                     f"{100 * r['on_perimeter']:.0f} % | {r['rotator_cuff_share']:.2f} | {r['max_reserve_Nm']:.2f} | "
-                     f"{r['ms_per_frame']:.1f} |")
-    return "\n".join(lines) + "\n"

@@ -1,5 +1,5 @@
-"""Abduction sweeps: the requested angles, the model run over them, and the files a sweep
-writes (table, metadata, figures)."""
+"""Abduction sweeps: the requested angles and a 2D model run over them (table and
+metadata); ``fecontact.cli.outputs`` writes them."""
 
 from __future__ import annotations
 
@@ -7,19 +7,17 @@ import dataclasses
 import math
 import platform
 import time
-from pathlib import Path
 
 import numpy as np
 
 from .._version import __version__
-from ..io.config import parameters_to_mapping
 from ..errors import InputError
 from ..shoulder2d.fe_parameters import FEParameters
-from ..io.files import ensure_dir, prepare_output, write_json, write_table
+from ..result import StudyResult
 from ..shoulder2d.algebraic import ANGLE_RANGE_DEG, solve_algebraic
 from ..shoulder2d.muscle_lines import wrap_switch_angle
-from ..shoulder2d.parameters import ShoulderParameters
-from ..core.joint_force import RIM_ANGLE_DEG, columns_for
+from ..shoulder2d.parameters import ShoulderParameters, parameters_to_mapping
+from ..core.joint_force import columns_for
 
 MODELS = ("algebraic", "bs", "ac")
 SWEEP_FILES = ("sweep.csv", "sweep.json", "summary.txt", "forces.png", "contact_angle.png", "translation.png",
@@ -41,32 +39,31 @@ def sweep_angles(start: float, stop: float, step: float) -> np.ndarray:
 
 
 def run_sweep(model: str, params: ShoulderParameters, angles, fe: FEParameters | None = None,
-              progress: bool = False, fields_dir=None) -> tuple[dict, dict]:
-    """Run ``model`` at ``angles`` (deg): returns the table (SPEC section 6 columns) and
-    metadata (model, every parameter, version, timings; FE: iterations, solver message).
-    A finite-element run that stops early returns the converged rows with
-    ``meta["success"] = False`` and the reason in ``meta["message"]``."""
+              progress: bool = False) -> StudyResult:
+    """Run ``model`` at ``angles`` (deg). ``table()``: the result-table columns;
+    ``meta``: model, every parameter, version, timings (FE: iterations, solver message);
+    ``parts``: the built finite-element model and its sweep (for field output). A
+    finite-element run that stops early keeps the converged rows, with ``success`` False
+    and the reason in ``message``."""
     if model not in MODELS:
         raise InputError("--model", f"{model!r} is not one of {', '.join(MODELS)}")
     t0 = time.perf_counter()
-    extra = {}
+    extra: dict = {}
+    parts: dict = {}
     if model == "algebraic":
         table = solve_algebraic(params, angles).table()
     else:
         fe = fe or FEParameters()
         sweep, built = _fe_sweep(model, params, fe, angles, progress)
         table = sweep.table(params.body_weight_N, angles)
-        if fields_dir is not None:
-            from ..io.fields import write_fields
-
-            write_fields(built, sweep, ensure_dir(fields_dir))
+        parts = {"model": built, "sweep": sweep}
         below = getattr(built, "no_equilibrium_below", None)
         extra = {"success": sweep.success, "message": sweep.message, "failed_at_deg": sweep.failed_at,
                  "no_equilibrium_below_deg": below,
                  "unsolved_deg": [float(a) for a, c in zip(table["alpha_deg"], table["converged"]) if not c]
                  if table else [float(a) for a in angles],
                  "only_known_limits": _only_known_limits(table, below, params),
-                 "total_newton_iterations": sweep.iterations,
+                 "total_newton_iterations": sweep.nit,
                  "fe_parameters": dataclasses.asdict(fe),
                  "max_stabilization_force_N": float(max(table.get("stabilization_max_N", [0.0]).max(),
                                                         table.get("adaptive_stabilization_max_N", [0.0]).max()))
@@ -89,7 +86,8 @@ def run_sweep(model: str, params: ShoulderParameters, angles, fe: FEParameters |
         "message": "solved",
     }
     meta.update(extra)
-    return table, meta
+    return StudyResult(bool(meta["success"]), str(meta["message"]), int(meta.get("total_newton_iterations", 0)),
+                       {"solve": wall}, model, table, parts, meta)
 
 
 SLACK_SIN = 0.01    # |sin alpha| below this: the load moment vanishes and every muscle is slack
@@ -97,7 +95,7 @@ SLACK_SIN = 0.01    # |sin alpha| below this: the load moment vanishes and every
 
 def _only_known_limits(table, below, params) -> bool:
     """True when every unsolved angle is one of the model's known limits: below the angle
-    under which the head has no equilibrium in the socket (SPEC section 3), or so close to
+    under which the head has no equilibrium in the socket, or so close to
     180 degrees that the loads have no moment and all muscles (cables) are slack, where the
     cable model is singular."""
     if not table:
@@ -128,59 +126,3 @@ def _fe_sweep(model, params, fe, angles, progress):
     finally:
         if bar is not None:
             bar.close()
-
-
-def summary(model: str, table: dict) -> str:
-    """A few lines on what a sweep found: peak forces, contact-angle range, edge loading."""
-    if not table:
-        return f"model {model}: no angle converged\n"
-    ok = table["converged"] > 0 if "converged" in table else np.ones(len(table["alpha_deg"]), bool)
-    table = {k: np.asarray(v)[ok] for k, v in table.items()}
-    if not ok.any():
-        return f"model {model}: no angle converged\n"
-    a = table["alpha_deg"]
-    i = int(np.nanargmax(table["F_GH_BW"]))
-    beta = table["contact_angle_deg"]
-    edge = a[np.abs(beta) > RIM_ANGLE_DEG]
-    lines = [
-        f"model {model}: {len(a)} angles from {a[0]:g} to {a[-1]:g} deg",
-        f"peak F_GH {table['F_GH_N'][i]:.1f} N ({100 * table['F_GH_BW'][i]:.1f} %BW) at {a[i]:g} deg",
-        f"peak F_MD {np.nanmax(table['F_MD_N']):.1f} N at {a[int(np.nanargmax(table['F_MD_N']))]:g} deg",
-        f"contact angle {np.nanmin(beta):.1f} to {np.nanmax(beta):.1f} deg (rims at +-{RIM_ANGLE_DEG:g})",
-        ("edge loading (|beta| > 33 deg) at " + f"{edge.size} angles, {edge.min():g} to {edge.max():g} deg"
-         if edge.size else "no edge loading: the contact stays inside the rims"),
-    ]
-    if "iterations" in table:
-        lines.append(f"Newton iterations {int(table['iterations'].sum())} "
-                     f"({table['iterations'].mean():.1f} per angle)")
-    if "translation_mm" in table and model == "ac":
-        t = table["translation_mm"]
-        lines.append(f"head translation {np.nanmin(t):.2f} mm (at {a[np.nanargmin(t)]:g} deg) to "
-                     f"{np.nanmax(t):.2f} mm (at {a[np.nanargmax(t)]:g} deg), + superior; peak pressure "
-                     f"{np.nanmax(table['max_pressure_MPa']):.2f} MPa")
-    if (~ok).any():
-        lines.append(f"{int((~ok).sum())} requested angles without a converged equilibrium (converged = 0)")
-    return "\n".join(lines) + "\n"
-
-
-def write_sweep(out_dir, model: str, table: dict, meta: dict, figures: bool = True,
-                force: bool = False) -> Path:
-    """Write sweep.csv, sweep.json and (optionally) the figures into ``out_dir``."""
-    from ..plotting.shoulder import plot_contact_angle, plot_forces  # matplotlib only when drawing
-
-    # fields.pvd may just have been written by this run (the CLI checked the folder before)
-    out = ensure_dir(prepare_output(out_dir, [f for f in SWEEP_FILES if f != "fields.pvd"], force))
-    t0 = time.perf_counter()
-    write_table(out / "sweep.csv", table, columns_for(model)) if table else None
-    text = summary(model, table) + ("" if meta.get("success", True) else f"stopped: {meta['message']}\n")
-    (out / "summary.txt").write_text(text)
-    if figures and table:
-        plot_forces(table, out / "forces.png", title=f"{model} model")
-        plot_contact_angle(table, out / "contact_angle.png", title=f"{model} model")
-        if model == "ac":
-            from ..plotting.shoulder import plot_translation
-
-            plot_translation(table, out / "translation.png", title="articular contact")
-    meta = dict(meta, timings_s=dict(meta["timings_s"], write=time.perf_counter() - t0))
-    write_json(out / "sweep.json", meta)
-    return out

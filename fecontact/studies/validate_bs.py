@@ -1,5 +1,5 @@
 """The paper's numerical validation: the finite-element ball-socket model (BS) against the
-algebraic model (S1) over the abduction range, for several loads and a massive rotator-cuff
+algebraic model over the abduction range, for several loads and a massive rotator-cuff
 tear, and the convergence of the difference as the cable chains are refined."""
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from ..shoulder2d.fe_parameters import FEParameters
 from ..shoulder2d.algebraic import solve_algebraic
 from ..shoulder2d.fe_model import ShoulderFE
 from ..core.muscles import MUSCLES
+from ..result import StudyResult
 from ..shoulder2d.parameters import ShoulderParameters
 
 COMPARED = [f"F_{m}_N" for m in MUSCLES] + ["F_GH_N"]
@@ -38,7 +39,7 @@ def compare(params: ShoulderParameters, fe: FEParameters, angles, from_deg: floa
     beta = np.abs(bs["contact_angle_deg"] - alg["contact_angle_deg"])
     return {
         "bs": bs, "algebraic": alg, "differences": diffs, "success": sweep.success,
-        "message": sweep.message, "iterations": sweep.iterations, "wall_s": wall,
+        "message": sweep.message, "iterations": sweep.nit, "wall_s": wall,
         "max_rel": {c: float(d[window].max()) for c, d in diffs.items()},
         "max_contact_angle_diff_deg": float(beta[window].max()),
     }
@@ -75,16 +76,16 @@ def case_parameters(name: str, base: ShoulderParameters | None = None) -> Should
     return dataclasses.replace(base, **spec)
 
 
-def run_validation(out, angles=None, elements=(2.0, 1.0, 0.5, 0.25), echo=print) -> dict:
-    """Every case and the refinement study; writes validate.csv, validate.md,
-    validate.json and the figures into ``out`` (a prepared folder)."""
-    from ..io.files import write_json, write_table
-    from ..plotting.shoulder import plot_refinement, plot_validation
-
+def run_validation(angles=None, elements=(2.0, 1.0, 0.5, 0.25)) -> StudyResult:
+    """Every case and the refinement study. ``table()``: every case and angle, long form;
+    ``parts["cases"]``: the comparison of each case; ``parts["refinement"]``: the
+    refinement study; ``meta``: the largest differences per case."""
+    t0 = time.perf_counter()
     angles = np.arange(0.0, 181.0, 1.0) if angles is None else np.asarray(angles, dtype=float)
     results, lines = {}, []
-    table = {k: [] for k in ["case", "alpha_deg"] + [f"{c}_{s}" for c in COMPARED for s in ("bs", "alg", "rel")]
-             + ["contact_angle_deg_bs", "contact_angle_deg_alg"]}
+    table: dict[str, list] = {k: [] for k in ["case", "alpha_deg"]
+                              + [f"{c}_{s}" for c in COMPARED for s in ("bs", "alg", "rel")]
+                              + ["contact_angle_deg_bs", "contact_angle_deg_alg"]}
     for name in CASES:
         c = compare(case_parameters(name), FEParameters(), angles)
         results[name] = c
@@ -98,31 +99,18 @@ def run_validation(out, angles=None, elements=(2.0, 1.0, 0.5, 0.25), echo=print)
         table["contact_angle_deg_bs"] += list(c["bs"]["contact_angle_deg"])
         table["contact_angle_deg_alg"] += list(c["algebraic"]["contact_angle_deg"])
         worst = max(c["max_rel"].values())
-        lines.append(f"| {name} | {100 * c['max_rel']['F_MD_N']:.4f} | {100 * c['max_rel']['F_GH_N']:.4f} | "
-                     f"{100 * worst:.4f} | {c['max_contact_angle_diff_deg']:.2e} | {c['iterations']} | "
-                     f"{c['wall_s']:.1f} | {'yes' if c['success'] else 'no: ' + c['message']} |")
-        echo(f"{name:20s} max rel. difference 3-180 deg: F_MD {100 * c['max_rel']['F_MD_N']:.4f} %, "
-             f"F_GH {100 * c['max_rel']['F_GH_N']:.4f} %, any muscle {100 * worst:.4f} %, "
-             f"contact angle {c['max_contact_angle_diff_deg']:.1e} deg ({c['iterations']} iterations)")
+        lines.append(f"{name:20s} max rel. difference 3-180 deg: F_MD {100 * c['max_rel']['F_MD_N']:.4f} %, "
+                     f"F_GH {100 * c['max_rel']['F_GH_N']:.4f} %, any muscle {100 * worst:.4f} %, "
+                     f"contact angle {c['max_contact_angle_diff_deg']:.1e} deg ({c['iterations']} iterations)")
     ref = refinement(ShoulderParameters(), elements)
-    for h, md, gh, it, wall in ref["rows"]:
-        echo(f"cable element {h:5.3f} mm: max rel. difference F_MD {100 * md:.5f} %, F_GH {100 * gh:.5f} %")
-    echo(f"observed order: F_MD {ref['order']['F_MD_N']:.2f}, F_GH {ref['order']['F_GH_N']:.2f}")
-    md = ["# BS (finite element) against the algebraic model, 3 to 180 degrees", "",
-          "Relative differences in percent (floor: 0.1 % of the peak where a force vanishes).", "",
-          "| case | F_MD (%) | F_GH (%) | worst muscle or F_GH (%) | contact angle (deg) | Newton iterations | wall (s) | converged |",
-          "| --- | --- | --- | --- | --- | --- | --- | --- |"] + lines
-    md += ["", "Refinement of the cable chains (unloaded, 2 degree steps):", "",
-           "| element (mm) | F_MD (%) | F_GH (%) | iterations | wall (s) |", "| --- | --- | --- | --- | --- |"]
-    md += [f"| {h:g} | {100 * a:.5f} | {100 * b:.5f} | {it} | {w:.1f} |" for h, a, b, it, w in ref["rows"]]
-    md += ["", f"Observed order of convergence: F_MD {ref['order']['F_MD_N']:.2f}, F_GH {ref['order']['F_GH_N']:.2f}."]
-    write_table(out / "validate.csv", table, list(table))
-    (out / "validate.md").write_text("\n".join(md) + "\n")
-    summary = {name: {"max_rel": c["max_rel"], "max_contact_angle_diff_deg": c["max_contact_angle_diff_deg"],
-                      "iterations": c["iterations"], "wall_s": c["wall_s"], "success": c["success"]}
-               for name, c in results.items()}
+    for h, md, gh, _, _ in ref["rows"]:
+        lines.append(f"cable element {h:5.3f} mm: max rel. difference F_MD {100 * md:.5f} %, F_GH {100 * gh:.5f} %")
+    lines.append(f"observed order: F_MD {ref['order']['F_MD_N']:.2f}, F_GH {ref['order']['F_GH_N']:.2f}")
+    summary: dict = {name: {"max_rel": c["max_rel"], "max_contact_angle_diff_deg": c["max_contact_angle_diff_deg"],
+                            "iterations": c["iterations"], "wall_s": c["wall_s"], "success": c["success"]}
+                     for name, c in results.items()}
     summary["refinement"] = ref
-    write_json(out / "validate.json", summary)
-    plot_validation(results, out / "validate_forces.png")
-    plot_refinement(ref, out / "validate_refinement.png")
-    return summary
+    ok = all(c["success"] for c in results.values())
+    return StudyResult(ok, "every case solved" if ok else "some cases stopped early",
+                       sum(c["iterations"] for c in results.values()), {"solve": time.perf_counter() - t0},
+                       "validate", table, {"cases": results, "refinement": ref}, summary, lines)

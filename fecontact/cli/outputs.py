@@ -1,0 +1,127 @@
+"""The files of each command and study: tables and reports through ``fecontact.io``,
+figures through ``fecontact.plotting`` (imported only when drawing)."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from .._version import __version__
+from ..core.joint_force import columns_for
+from ..io.files import ensure_dir, prepare_output, write_json, write_table
+from ..io.reports import stability_markdown, sweep_summary, validation_markdown
+from ..result import StudyResult
+from ..shoulder3d.orthoload import TASKS
+
+SWEEP_FILES = ("sweep.csv", "sweep.json", "summary.txt", "forces.png", "contact_angle.png", "translation.png",
+               "fields.pvd")
+DEFICIENCY_FILES = ("deficiency.csv", "deficiency.png")
+LOAD_FILES = ("load.csv", "load.png")
+VALIDATION_FILES = ("validate.csv", "validate.md", "validate.json", "validate_forces.png", "validate_refinement.png")
+COUPLING_FILES = ("coupling.csv", "coupling_summary.csv", "coupling.png")
+STABILITY_FILES = (("stability_summary.csv", "stability_summary.md", "stability.json", "magnitude.png", "errors.png",
+                    "sensitivity.png") + tuple(f"direction_{t}.png" for t in TASKS)
+                   + tuple(f"frames_{t}.csv" for t in TASKS))
+
+
+def save_sweep(out_dir, res: StudyResult, figures: bool = True, force: bool = False) -> Path:
+    """sweep.csv, sweep.json, summary.txt and (optionally) the figures."""
+    model, table, meta = res.name, res.table() if res.columns else {}, res.meta
+    # fields.pvd may just have been written by this run (the CLI checked the folder before)
+    out = ensure_dir(prepare_output(out_dir, [f for f in SWEEP_FILES if f != "fields.pvd"], force))
+    t0 = time.perf_counter()
+    if table:
+        write_table(out / "sweep.csv", table, columns_for(model))
+    text = sweep_summary(model, table) + ("" if res.success else f"stopped: {res.message}\n")
+    (out / "summary.txt").write_text(text)
+    if figures and table:
+        from ..plotting.shoulder import plot_contact_angle, plot_forces, plot_translation
+
+        plot_forces(table, out / "forces.png", title=f"{model} model")
+        plot_contact_angle(table, out / "contact_angle.png", title=f"{model} model")
+        if model == "ac":
+            plot_translation(table, out / "translation.png", title="articular contact")
+    write_json(out / "sweep.json", dict(meta, timings_s=dict(meta["timings_s"], write=time.perf_counter() - t0)))
+    return out
+
+
+def save_fields(out_dir, res: StudyResult) -> list[Path]:
+    """ParaView files of a finite-element sweep (fields.pvd, fields/*.vtu)."""
+    from ..io.fields import write_fields
+
+    return write_fields(res.parts["model"], res.parts["sweep"], ensure_dir(out_dir))
+
+
+def save_deficiency(out: Path, res: StudyResult) -> None:
+    from ..plotting.shoulder import plot_study
+
+    write_table(out / "deficiency.csv", res.columns, list(res.columns))
+    plot_study(res.parts["tables"], out / "deficiency.png", "rotator cuff deficiency (case: deficient muscles)")
+
+
+def save_load(out: Path, res: StudyResult) -> None:
+    from ..plotting.shoulder import plot_load_study
+
+    write_table(out / "load.csv", res.columns, list(res.columns))
+    plot_load_study(res.columns, res.parts["curves"], out / "load.png")
+
+
+def save_validation(out: Path, res: StudyResult) -> None:
+    from ..plotting.shoulder import plot_refinement, plot_validation
+
+    write_table(out / "validate.csv", res.columns, list(res.columns))
+    (out / "validate.md").write_text(validation_markdown(res))
+    write_json(out / "validate.json", res.meta)
+    plot_validation(res.parts["cases"], out / "validate_forces.png")
+    plot_refinement(res.parts["refinement"], out / "validate_refinement.png")
+
+
+def save_coupling(out: Path, res: StudyResult) -> None:
+    from ..plotting.stability import plot_coupling
+
+    write_table(out / "coupling.csv", res.columns, list(res.columns))
+    summary = res.parts["summary"]
+    write_table(out / "coupling_summary.csv", summary, list(summary))
+    plot_coupling(res.parts["curves"], out / "coupling.png")
+
+
+def _frame_key(label: str) -> str:
+    return label.replace(" ", "").replace("(", "_").replace(")", "").replace(",", "_").replace("=", "")
+
+
+def save_stability_study(out: Path, res: StudyResult) -> None:
+    """Summary table and report, per-frame tables and figures of the stability study."""
+    from ..plotting.stability import plot_directions, plot_errors, plot_magnitudes, plot_sensitivity
+    from ..stability.formulations import Stability
+    from ..studies.stability_study import SUMMARY_COLUMNS
+
+    t0 = time.perf_counter()
+    rows, tables, meas_all = res.parts["rows"], res.parts["tables"], res.parts["measured"]
+    tasks, bw = res.meta["tasks"], res.meta["body_weight_N"]
+    write_table(out / "stability_summary.csv", res.columns, SUMMARY_COLUMNS)
+    d_mm = Stability().glenoid_distance_mm
+    for task in tasks:
+        meas = meas_all[task]
+        frames = {"time_s": meas.t, "measured_BW_pct": 100 * meas.magnitude / bw,
+                  "measured_si": meas.direction[:, 0], "measured_ap": meas.direction[:, 1]}
+        for label, t in tables[task].items():
+            key = _frame_key(label)
+            frames[f"{key}_BW_pct"] = 100 * t["R_BW"]
+            frames[f"{key}_si"], frames[f"{key}_ap"] = t["direction_si"], t["direction_ap"]
+        write_table(out / f"frames_{task}.csv", frames, list(frames))
+        plot_directions(tables[task], meas, out / f"direction_{task}.png",
+                        f"{task} raise: GH force direction on the glenoid plane", d_mm)
+    plot_magnitudes(tables, meas_all, out / "magnitude.png", bw)
+    plot_errors(rows, out / "errors.png")
+    if res.meta["sensitivity"]:
+        plot_sensitivity(tables[tasks[0]], meas_all[tasks[0]], out / "sensitivity.png",
+                         f"sensitivity, {tasks[0]} raise", bw, d_mm)
+    (out / "stability_summary.md").write_text(stability_markdown(rows))
+    write_json(out / "stability.json", dict(res.meta, version=__version__,
+                                            wall_s=res.timings["solve"] + time.perf_counter() - t0))
+
+
+def best_rows(rows, tasks) -> dict:
+    """The formulation with the lowest magnitude RMSE, per task."""
+    return {t: min((r for r in rows if r["task"] == t), key=lambda r: r["rmse_BW_pct"]) for t in tasks}
+

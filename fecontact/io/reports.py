@@ -1,0 +1,80 @@
+"""Text reports of the studies: markdown tables and summaries, from their results."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core.joint_force import RIM_ANGLE_DEG
+from ..result import StudyResult
+from ..stability.formulations import Stability
+from ..studies.stability_study import label_of
+
+
+def validation_markdown(res: StudyResult) -> str:
+    """The BS-against-algebraic table and the refinement study."""
+    md = ["# BS (finite element) against the algebraic model, 3 to 180 degrees", "",
+          "Relative differences in percent (floor: 0.1 % of the peak where a force vanishes).", "",
+          "| case | F_MD (%) | F_GH (%) | worst muscle or F_GH (%) | contact angle (deg) | Newton iterations "
+          "| wall (s) | converged |",
+          "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for name, c in res.parts["cases"].items():
+        worst = max(c["max_rel"].values())
+        md.append(f"| {name} | {100 * c['max_rel']['F_MD_N']:.4f} | {100 * c['max_rel']['F_GH_N']:.4f} | "
+                  f"{100 * worst:.4f} | {c['max_contact_angle_diff_deg']:.2e} | {c['iterations']} | "
+                  f"{c['wall_s']:.1f} | {'yes' if c['success'] else 'no: ' + c['message']} |")
+    ref = res.parts["refinement"]
+    md += ["", "Refinement of the cable chains (unloaded, 2 degree steps):", "",
+           "| element (mm) | F_MD (%) | F_GH (%) | iterations | wall (s) |", "| --- | --- | --- | --- | --- |"]
+    md += [f"| {h:g} | {100 * a:.5f} | {100 * b:.5f} | {it} | {w:.1f} |" for h, a, b, it, w in ref["rows"]]
+    md += ["", f"Observed order of convergence: F_MD {ref['order']['F_MD_N']:.2f}, "
+           f"F_GH {ref['order']['F_GH_N']:.2f}."]
+    return "\n".join(md) + "\n"
+
+
+def stability_markdown(rows) -> str:
+    """One line per task and formulation of the stability study against the in vivo force."""
+    lines = ["| task | formulation | RMSE (%BW) | max over / under (%BW) | peak / measured (%BW) | mean direction "
+             "(si, ap) / measured | inside circle | on perimeter | rotator cuff share | max reserve (N m) | "
+             "ms per frame |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        label = label_of(Stability(r["formulation"], u=r["u"], scale=r["scale"]))
+        lines.append(f"| {r['task']} | {label} | {r['rmse_BW_pct']:.1f} | {r['max_over_BW_pct']:+.1f} / "
+                     f"{r['max_under_BW_pct']:+.1f} | {r['peak_BW_pct']:.0f} / {r['measured_peak_BW_pct']:.0f} | "
+                     f"({r['mean_si']:+.2f}, {r['mean_ap']:+.2f}) / ({r['measured_mean_si']:+.2f}, "
+                     f"{r['measured_mean_ap']:+.2f}) | {100 * r['inside_circle']:.0f} % | "
+                     f"{100 * r['on_perimeter']:.0f} % | {r['rotator_cuff_share']:.2f} | {r['max_reserve_Nm']:.2f} | "
+                     f"{r['ms_per_frame']:.1f} |")
+    return "\n".join(lines) + "\n"
+
+
+def sweep_summary(model: str, table: dict) -> str:
+    """A few lines on what a sweep found: peak forces, contact-angle range, edge loading."""
+    if not table:
+        return f"model {model}: no angle converged\n"
+    ok = table["converged"] > 0 if "converged" in table else np.ones(len(table["alpha_deg"]), bool)
+    table = {k: np.asarray(v)[ok] for k, v in table.items()}
+    if not ok.any():
+        return f"model {model}: no angle converged\n"
+    a = table["alpha_deg"]
+    i = int(np.nanargmax(table["F_GH_BW"]))
+    beta = table["contact_angle_deg"]
+    edge = a[np.abs(beta) > RIM_ANGLE_DEG]
+    lines = [
+        f"model {model}: {len(a)} angles from {a[0]:g} to {a[-1]:g} deg",
+        f"peak F_GH {table['F_GH_N'][i]:.1f} N ({100 * table['F_GH_BW'][i]:.1f} %BW) at {a[i]:g} deg",
+        f"peak F_MD {np.nanmax(table['F_MD_N']):.1f} N at {a[int(np.nanargmax(table['F_MD_N']))]:g} deg",
+        f"contact angle {np.nanmin(beta):.1f} to {np.nanmax(beta):.1f} deg (rims at +-{RIM_ANGLE_DEG:g})",
+        ("edge loading (|beta| > 33 deg) at " + f"{edge.size} angles, {edge.min():g} to {edge.max():g} deg"
+         if edge.size else "no edge loading: the contact stays inside the rims"),
+    ]
+    if "iterations" in table:
+        lines.append(f"Newton iterations {int(table['iterations'].sum())} "
+                     f"({table['iterations'].mean():.1f} per angle)")
+    if "translation_mm" in table and model == "ac":
+        t = table["translation_mm"]
+        lines.append(f"head translation {np.nanmin(t):.2f} mm (at {a[np.nanargmin(t)]:g} deg) to "
+                     f"{np.nanmax(t):.2f} mm (at {a[np.nanargmax(t)]:g} deg), + superior; peak pressure "
+                     f"{np.nanmax(table['max_pressure_MPa']):.2f} MPa")
+    if (~ok).any():
+        lines.append(f"{int((~ok).sum())} requested angles without a converged equilibrium (converged = 0)")
+    return "\n".join(lines) + "\n"

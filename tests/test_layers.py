@@ -1,0 +1,96 @@
+"""The package's layers, read from its imports: each module imports only from its own layer
+or the layers before it, and the model families do not import from each other."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import fecontact
+
+PACKAGE = Path(fecontact.__file__).parent
+LAYERS = [
+    {"errors", "result", "_version", "core"},
+    {"fe"},
+    {"shoulder2d", "shoulder3d", "stability"},
+    {"studies"},
+    {"io"},
+    {"plotting"},
+    {"cli", "__init__", "__main__"},
+]
+FAMILIES = LAYERS[2]
+TOP_LEVEL_MODULES = {"__init__", "__main__", "_version", "errors", "result"}
+
+
+def layer_of(part: str) -> int:
+    for k, names in enumerate(LAYERS):
+        if part in names:
+            return k
+    raise AssertionError(f"fecontact.{part} belongs to no layer")
+
+
+def imported_parts(path: Path) -> set[str]:
+    """The first component below ``fecontact`` of every module ``path`` imports."""
+    tree = ast.parse(path.read_text())
+    rel = path.relative_to(PACKAGE).with_suffix("").parts
+    pkg = list(rel[:-1]) if rel[-1] != "__init__" else list(rel[:-1])
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = pkg[: len(pkg) - (node.level - 1)]
+                target = base + (node.module.split(".") if node.module else [])
+                if not target:                       # from . import x
+                    target = [a.name for a in node.names][:1]
+                out.add(target[0])
+            elif node.module and node.module.split(".")[0] == "fecontact":
+                parts = node.module.split(".")[1:] or [a.name for a in node.names][:1]
+                out.add(parts[0])
+        elif isinstance(node, ast.Import):
+            for a in node.names:
+                parts = a.name.split(".")
+                if parts[0] == "fecontact" and len(parts) > 1:
+                    out.add(parts[1])
+    return out
+
+
+def modules():
+    return [p for p in PACKAGE.rglob("*.py") if "data" not in p.relative_to(PACKAGE).parts[:1]]
+
+
+def violations(own: str, parts) -> list[str]:
+    """What is wrong with a module of layer ``own`` importing ``parts``."""
+    wrong = []
+    for part in sorted(parts):
+        if layer_of(part) > layer_of(own):
+            wrong.append(f"imports fecontact.{part}, a later layer")
+        elif own in FAMILIES and part in FAMILIES and part != own:
+            wrong.append(f"imports the family fecontact.{part}")
+    return wrong
+
+
+def test_imports_point_one_way():
+    wrong = []
+    for path in modules():
+        rel = path.relative_to(PACKAGE).with_suffix("").parts
+        wrong += [f"{'/'.join(rel)} {w}" for w in violations(rel[0], imported_parts(path))]
+    assert not wrong, "\n".join(wrong)
+
+
+def test_few_top_level_modules():
+    top = {p.stem for p in PACKAGE.glob("*.py")}
+    assert top <= TOP_LEVEL_MODULES, sorted(top - TOP_LEVEL_MODULES)
+
+
+def test_the_checker_catches_violations(tmp_path):
+    """The reader and the rule: a kernel module importing a family, a family importing
+    another, and a relative import one level up are all caught."""
+    probe = PACKAGE / "fe" / "_probe_layers.py"
+    probe.write_text("from ..shoulder2d.parameters import MUSCLES\nfrom ..core import checks\n")
+    try:
+        assert imported_parts(probe) == {"shoulder2d", "core"}
+    finally:
+        probe.unlink()
+    assert violations("fe", {"shoulder2d", "core"}) == ["imports fecontact.shoulder2d, a later layer"]
+    assert violations("stability", {"shoulder3d"}) == ["imports the family fecontact.shoulder3d"]
+    assert violations("cli", {"io", "plotting", "studies", "fe"}) == []
