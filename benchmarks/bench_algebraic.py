@@ -27,11 +27,11 @@ p = ShoulderParameters()
 print("angles      best time (s)   angles per second")
 for n in (181, 10_000, 100_000, 1_000_000):
     alpha = np.linspace(0.0, 180.0, n)
-    t = best_of(lambda: solve_algebraic(p, alpha), 5 if n < 1_000_000 else 2)
+    t = best_of(lambda alpha=alpha: solve_algebraic(p, alpha), 5 if n < 1_000_000 else 2)
     print(f"{n:9d} {t:15.5f} {n / t:19.3e}")
 
 walls = []
-for k in range(3):
+for _k in range(3):
     with tempfile.TemporaryDirectory() as d:
         t0 = time.perf_counter()
         subprocess.run([sys.executable, "-m", "fecontact", "sweep", "--model", "algebraic", "--from", "1",

@@ -8,9 +8,9 @@ import time
 
 import numpy as np
 
+from fecontact.shoulder3d.motion_run import run_motion
 from fecontact.shoulder3d.movements import paper_movement
 from fecontact.shoulder3d.parameters import Shoulder3DParameters
-from fecontact.shoulder3d.motion_run import run_motion
 
 p = Shoulder3DParameters()
 run_motion(p, paper_movement("fast", step=0.05))          # imports and first calls

@@ -19,7 +19,8 @@ print(f"lateral raise, {len(motion.t)} frames (seed 002's MATLAB RMR solver: 43 
 print("| formulation | path | per task (s) | mean per frame (ms) | max per frame (ms) | frames unsolved |")
 print("| --- | --- | --- | --- | --- | --- |")
 for name in FORMULATIONS:
-    paths = ["convex", "nonlinear"] if name in ("none", "point", "circle", "ellipse", "planar", "conditional") else ["nonlinear"]
+    convex = ("none", "point", "circle", "ellipse", "planar", "conditional")
+    paths = ["convex", "nonlinear"] if name in convex else ["nonlinear"]
     for path in paths:
         t0 = time.perf_counter()
         table, meta = run_stability_3d(p, motion, Stability(name), path)

@@ -90,8 +90,8 @@ def test_massive_tear_migrates_up_until_the_md_circle_meets_the_md_origin():
 def test_contact_width_of_a_hertzian_profile():
     from fecontact.fe.assembly import DofMap
     from fecontact.fe.points import PointSet
-    from fecontact.shoulder2d.fe_parameters import FEParameters
     from fecontact.shoulder2d.cartilage import CartilageLayer
+    from fecontact.shoulder2d.fe_parameters import FEParameters
 
     fe = FEParameters()
     dm, ps = DofMap(), PointSet()

@@ -3,16 +3,16 @@ independent literal implementation of Appendix A and the SPEC section 2 sanity v
 
 import math
 
+import appendix_a_reference as ref
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import appendix_a_reference as ref
 from fecontact import ShoulderParameters, SolverError, solve_algebraic
 from fecontact.core.geometry import cross
-from fecontact.shoulder2d.muscle_lines import wrap_switch_angle
 from fecontact.core.muscles import MUSCLES
+from fecontact.shoulder2d.muscle_lines import wrap_switch_angle
 
 P = ShoulderParameters()
 ALPHA = np.arange(0.0, 180.0 + 1e-9, 0.25)

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from fecontact import ShoulderParameters, solve_algebraic
+from fecontact.core.muscles import MUSCLES
 from fecontact.shoulder2d.fe_model import ShoulderFE
 from fecontact.studies.validate_bs import relative_difference
-from fecontact.core.muscles import MUSCLES
 
 P = ShoulderParameters()
 # both sides of the SS (alpha 76.5) and MD (alpha 102.2) unwrapping

@@ -5,15 +5,14 @@ import json
 import subprocess
 import sys
 
+import appendix_a_reference as ref
 import numpy as np
 import pytest
 
 from fecontact.cli.main import main
-from fecontact.io.files import read_table
-from fecontact.core.joint_force import BASE_COLUMNS, columns_for
 from fecontact.cli.outputs import SWEEP_FILES
-
-import appendix_a_reference as ref
+from fecontact.core.joint_force import BASE_COLUMNS, columns_for
+from fecontact.io.files import read_table
 
 
 def run(argv, capsys):
@@ -108,7 +107,8 @@ def test_bad_config_file(tmp_path, capsys, text, message):
     code, _, err = run(["sweep", "--model", "algebraic", "--config", str(cfg), "--out", str(out)], capsys)
     assert code == 2 and message in err and err.count("\n") == 1
     assert not out.exists()
-    code, _, err = run(["sweep", "--model", "algebraic", "--config", str(tmp_path / "missing.toml"), "--out", str(out)], capsys)
+    code, _, err = run(["sweep", "--model", "algebraic", "--config", str(tmp_path / "missing.toml"),
+                        "--out", str(out)], capsys)
     assert code == 2 and "no such file" in err
 
 
@@ -129,7 +129,8 @@ def test_solver_failure_exit_3(tmp_path, capsys):
     cfg.write_text("[muscles.MD]\norigin_mm = [2.0, -150.0]\nwrap_radius_mm = \"none\"\n"
                    "[muscles.AD]\nratio = 0.0\n[muscles.PD]\nratio = 0.0\n[muscles.SS]\nratio = 0.0\n"
                    "[muscles.SC]\nratio = 0.0\n[muscles.IS]\nratio = 0.0\n")
-    code, _, err = run(["sweep", "--model", "algebraic", "--config", str(cfg), "--from", "5", "--out", str(tmp_path / "r")], capsys)
+    code, _, err = run(["sweep", "--model", "algebraic", "--config", str(cfg), "--from", "5",
+                        "--out", str(tmp_path / "r")], capsys)
     assert code == 3 and "alpha = 5 deg" in err and err.count("\n") == 1
     assert not (tmp_path / "r").exists()
 

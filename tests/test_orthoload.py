@@ -4,7 +4,7 @@
 import numpy as np
 import pytest
 
-from fecontact.shoulder3d.orthoload import (TASKS, data_dir, measured, read_forces, subject_parameters, task_motion)
+from fecontact.shoulder3d.orthoload import TASKS, data_dir, measured, read_forces, subject_parameters, task_motion
 from fecontact.stability.formulations import Stability
 from fecontact.studies.stability3d import run_stability_3d
 from fecontact.studies.stability_study import compare

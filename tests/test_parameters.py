@@ -5,8 +5,8 @@ import dataclasses
 import pytest
 
 from fecontact import InputError, ShoulderParameters
-from fecontact.io.config import load_parameters, parameters_from_mapping, save_parameters
 from fecontact.core.muscles import MUSCLES
+from fecontact.io.config import load_parameters, parameters_from_mapping, save_parameters
 from fecontact.shoulder2d.parameters import Muscle2D
 
 

@@ -6,11 +6,11 @@ checked in SPEC section 4."""
 import numpy as np
 import pytest
 
-from fecontact.shoulder3d.kinematics import (generalized_force, jacobian, paper_projection, rotation, weight_moment)
-from fecontact.shoulder3d.recruitment import direct_qp, moment_arms, muscle_geometry, recruit
+from fecontact.shoulder3d.kinematics import generalized_force, jacobian, paper_projection, rotation, weight_moment
+from fecontact.shoulder3d.motion_run import run_motion
 from fecontact.shoulder3d.movements import paper_movement
 from fecontact.shoulder3d.parameters import Shoulder3DParameters
-from fecontact.shoulder3d.motion_run import run_motion
+from fecontact.shoulder3d.recruitment import direct_qp, moment_arms, muscle_geometry, recruit
 
 P3 = Shoulder3DParameters()
 RNG = np.random.default_rng(5)
@@ -20,11 +20,11 @@ def lagrangian(p, q, qd):
     """The paper's Eq. 2 and 3 (the ISB Y-X-Y and Table 1 Z-Y-Z sequences share the form)."""
     phi, th, ps = q
     a, b, c = qd
-    m, l = p.arm_mass_kg, p.arm_com_m
-    it, il = p.inertia_transverse + m * l * l, p.inertia_long
+    m, d = p.arm_mass_kg, p.arm_com_m
+    it, il = p.inertia_transverse + m * d * d, p.inertia_long
     T = 0.5 * (it * (a * np.sin(th) * np.sin(ps) + b * np.cos(ps)) ** 2 + il * (a * np.cos(th) + c) ** 2
                + it * (b * np.sin(ps) - a * np.sin(th) * np.cos(ps)) ** 2)
-    V = m * p.gravity_m_s2 * l * (1 - np.cos(th))
+    V = m * p.gravity_m_s2 * d * (1 - np.cos(th))
     return T - V
 
 
@@ -33,7 +33,8 @@ def lagrange_q(p, q, qd, qdd, h=1e-5):
     def dL_dqd(qq, vv):
         return np.array([(lagrangian(p, qq, vv + h * e) - lagrangian(p, qq, vv - h * e)) / (2 * h) for e in np.eye(3)])
     dt = 1e-4
-    ddt = (dL_dqd(q + qd * dt + qdd * dt * dt / 2, qd + qdd * dt) - dL_dqd(q - qd * dt + qdd * dt * dt / 2, qd - qdd * dt)) / (2 * dt)
+    ddt = (dL_dqd(q + qd * dt + qdd * dt * dt / 2, qd + qdd * dt)
+           - dL_dqd(q - qd * dt + qdd * dt * dt / 2, qd - qdd * dt)) / (2 * dt)
     dq = np.array([(lagrangian(p, q + h * e, qd) - lagrangian(p, q - h * e, qd)) / (2 * h) for e in np.eye(3)])
     return ddt - dq
 
@@ -120,18 +121,18 @@ def test_reads_opensim_mot(tmp_path):
 
 
 def test_3d_parameters_from_toml(tmp_path):
-    from fecontact.io.config import load_3d_parameters
     from fecontact.errors import InputError
+    from fecontact.io.config import load_3d_parameters
 
     path = tmp_path / "c.toml"
-    path.write_text("[s4]\narm_weight_N = 40.0\n[s4.muscles.SS]\npcsa_cm2 = 6.0\n")
+    path.write_text("[shoulder3d]\narm_weight_N = 40.0\n[shoulder3d.muscles.SS]\npcsa_cm2 = 6.0\n")
     p = load_3d_parameters(path)
     assert p.arm_weight_N == 40.0 and p.muscles["SS"].pcsa_cm2 == 6.0 and p.fmax[3] == pytest.approx(240.0)
-    path.write_text("[s4.muscles.SC]\ninsertion_mm = [5.0, 10.0, 5.0]\n")
-    with pytest.raises(InputError, match="s4.muscles.SC.insertion_mm.*inside the wrap sphere"):
+    path.write_text("[shoulder3d.muscles.SC]\ninsertion_mm = [5.0, 10.0, 5.0]\n")
+    with pytest.raises(InputError, match="shoulder3d.muscles.SC.insertion_mm.*inside the wrap sphere"):
         load_3d_parameters(path)
-    path.write_text("[s4]\nweight = 3\n")
-    with pytest.raises(InputError, match="s4.weight: unknown parameter"):
+    path.write_text("[shoulder3d]\nweight = 3\n")
+    with pytest.raises(InputError, match="shoulder3d.weight: unknown parameter"):
         load_3d_parameters(path)
 
 
@@ -176,8 +177,8 @@ def test_vectorised_motion_equals_frame_by_frame():
 
 def test_reaction_compresses_the_glenoid_and_its_direction_matches_the_stability_frame_problem():
     from fecontact.shoulder3d.recruitment import arm_state
-    from fecontact.stability.frame import FrameProblem, solve_frame
     from fecontact.stability.formulations import Stability
+    from fecontact.stability.frame import FrameProblem, solve_frame
 
     t, _ = run_motion(P3, paper_movement("slow", step=0.1))
     assert np.all(t["R_compression_N"][1:] > 0)

@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 import qpsolvers
 
-from fecontact.shoulder3d.recruitment import arm_state
-from fecontact.stability.frame import FrameProblem, _nonlinear_problem, objective, solve_frame
-from fecontact.shoulder3d.movements import paper_movement
 from fecontact.shoulder2d.parameters import ShoulderParameters
+from fecontact.shoulder3d.movements import paper_movement
 from fecontact.shoulder3d.parameters import Shoulder3DParameters
+from fecontact.shoulder3d.recruitment import arm_state
 from fecontact.stability.formulations import Stability, curve_tan2, inside, perimeter_limit, polynomial_limit
+from fecontact.stability.frame import FrameProblem, _nonlinear_problem, objective, solve_frame
 
 P3 = Shoulder3DParameters()
 CONVEX = ["none", "point", "circle", "ellipse", "planar", "conditional"]
@@ -153,7 +153,8 @@ def test_2d_recruitment_without_stability_is_an_independent_qp():
     loads = sum(f for _, f in external_loads(params, np.radians(gh), np.radians(st)))
     forces = np.column_stack([table[f"F_{m}_N"] for m in ("MD", "AD", "PD", "SS", "SC", "IS")])
     f_gh = -((forces[..., None] * lines.direction).sum(1) + loads)
-    assert np.allclose(table["F_GH_x_N"], f_gh[:, 0], atol=1e-6) and np.allclose(table["F_GH_y_N"], f_gh[:, 1], atol=1e-6)
+    assert np.allclose(table["F_GH_x_N"], f_gh[:, 0], atol=1e-6)
+    assert np.allclose(table["F_GH_y_N"], f_gh[:, 1], atol=1e-6)
 
 
 def test_bad_stability_input_is_one_line():

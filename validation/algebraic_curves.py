@@ -16,10 +16,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from fecontact import ShoulderParameters, solve_algebraic  # noqa: E402
-from fecontact.io.files import write_table  # noqa: E402
-from fecontact.shoulder2d.muscle_lines import wrap_switch_angle  # noqa: E402
-from fecontact.plotting.shoulder import shade_rims  # noqa: E402
 from fecontact.core.joint_force import BASE_COLUMNS, RIM_ANGLE_DEG  # noqa: E402
+from fecontact.io.files import write_table  # noqa: E402
+from fecontact.plotting.shoulder import shade_rims  # noqa: E402
+from fecontact.shoulder2d.muscle_lines import wrap_switch_angle  # noqa: E402
 
 MASSES = (0.0, 2.0, 5.0, 10.0)
 

@@ -14,12 +14,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from fecontact.shoulder3d.recruitment import moment_arms  # noqa: E402
-from fecontact.shoulder3d.movements import minimum_jerk, paper_movement  # noqa: E402
 from fecontact.core.muscles import MUSCLES  # noqa: E402
-from fecontact.shoulder3d.parameters import Shoulder3DParameters  # noqa: E402
 from fecontact.plotting.shoulder import plot_recruit3d  # noqa: E402
 from fecontact.shoulder3d.motion_run import run_motion  # noqa: E402
+from fecontact.shoulder3d.movements import minimum_jerk, paper_movement  # noqa: E402
+from fecontact.shoulder3d.parameters import Shoulder3DParameters  # noqa: E402
+from fecontact.shoulder3d.recruitment import moment_arms  # noqa: E402
 
 
 def at(t, deg):

@@ -16,11 +16,11 @@ from pathlib import Path
 import numpy as np
 
 from fecontact import ShoulderParameters, solve_algebraic
-from fecontact.shoulder2d.fe_parameters import FEParameters
-from fecontact.io.files import write_table
 from fecontact.fe.materials import NeoHookean
-from fecontact.shoulder2d.fe_model import ShoulderFE
+from fecontact.io.files import write_table
 from fecontact.plotting.shoulder import plot_fig2, plot_load_study, plot_pressure_profiles, plot_study
+from fecontact.shoulder2d.fe_model import ShoulderFE
+from fecontact.shoulder2d.fe_parameters import FEParameters
 from fecontact.studies.ac_studies import DEFICIENCY_CASES, ac_sweep
 
 

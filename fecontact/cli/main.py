@@ -13,10 +13,10 @@ import time
 import numpy as np
 
 from .._version import __version__
-from ..io.config import load_parameters, save_parameters
-from ..errors import InputError, SolverError
-from ..shoulder2d.fe_parameters import FEParameters
 from ..core.muscles import MUSCLES, REFERENCE_MUSCLE
+from ..errors import InputError, SolverError
+from ..io.config import load_parameters, save_parameters
+from ..shoulder2d.fe_parameters import FEParameters
 from ..shoulder2d.parameters import ShoulderParameters
 from ..stability.formulations import FORMULATIONS, Stability
 
@@ -60,7 +60,7 @@ def _add_output(p: argparse.ArgumentParser, required: bool = True, default=None,
 
 def _add_parameter_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", metavar="FILE.toml",
-                   help="parameters overriding seed 001 Table A1 (see `fecontact config`)")
+                   help="parameters overriding Terrier et al. 2008 Table A1 (see `fecontact config`)")
     p.add_argument("--hand-mass", type=float, metavar="KG",
                    help="handheld mass in kg at the hand distance (default 0)")
     p.add_argument("--deficient", default="", metavar="SS,SC,IS",
@@ -114,13 +114,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     sw = sub.add_parser("sweep", help="run an abduction sweep and write table, metadata, figures",
                         description="Run a model over total abduction angles FROM, FROM+STEP, ... "
-                        "TO (degrees, within [0, 180]) and write OUT/sweep.csv (SPEC section 6 "
+                        "TO (degrees, within [0, 180]) and write OUT/sweep.csv (the result-table "
                         "columns), OUT/sweep.json (model, parameters, version, timings) and "
                         "figures OUT/forces.png and OUT/contact_angle.png.")
     sw.add_argument("--model", default="ac", choices=["algebraic", "bs", "ac"],
-                    help="algebraic: closed-form ball-socket (S1); bs: finite-element "
-                    "ball-socket (S2); ac: finite-element articular contact with the deformable "
-                    "cartilage (S3): humeral translation, contact pressure")
+                    help="algebraic: closed-form ball-socket; bs: finite-element "
+                    "ball-socket; ac: finite-element articular contact with the deformable "
+                    "cartilage: humeral translation, contact pressure")
     sw.add_argument("--from", dest="start", type=float, default=0.0, metavar="DEG",
                     help="first abduction angle (default 0)")
     sw.add_argument("--to", dest="stop", type=float, default=180.0, metavar="DEG",
@@ -159,7 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
                         description="deficiency: healthy, SS, SS+IS and SS+SC+IS deficient shoulders "
                         "(translation, contact angle); load: handheld mass 0 to 10 kg (maximal "
                         "translation, F_GH, F_MD); each writes one table and one figure into OUT. "
-                        "stability: every stability formulation of seed 002 on the three Orthoload S8R "
+                        "stability: every stability formulation of Hasan et al. 2025 on the three Orthoload S8R "
                         "raises against the in vivo force (summary table, per-frame tables, figures). "
                         "coupling: each formulation's 2D recruitment turned into angle-dependent muscle "
                         "ratios for the articular-contact model (contact angle and translation).")
@@ -175,10 +175,10 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--formulations", default=",".join(FORMULATIONS), metavar="A,B",
                     help="coupling: formulations (default all)")
     _add_output(st)
-    rc = sub.add_parser("recruit", help="muscle recruitment with a stability formulation (seed 002), 2D or 3D",
+    rc = sub.add_parser("recruit", help="muscle recruitment with a stability formulation (Hasan et al. 2025), 2D or 3D",
                         description="Static optimisation, min sum (F/Fmax)^2 (+ penalty) under equilibrium, "
                         "0 <= F <= Fmax and the chosen stability formulation. 2D: the algebraic model's "
-                        "geometry over an abduction sweep; 3D: seed 000's model over a movement, a motion "
+                        "geometry over an abduction sweep; 3D: Terrier et al. 2010's model over a movement, a motion "
                         "file or an Orthoload task. Writes OUT/recruit.csv, recruit.json, recruit.png.")
     rc.add_argument("--model", default="3d", choices=["2d", "3d"], help="2d or 3d (default 3d)")
     rc.add_argument("--stability", default="none", metavar="NAME", help=", ".join(FORMULATIONS))
@@ -198,10 +198,10 @@ def build_parser() -> argparse.ArgumentParser:
                     "movements (s, default 0.01); 2d: angle step (deg, default 1)")
     rc.add_argument("--from", dest="start", type=float, default=0.0, metavar="DEG", help="2d: first angle")
     rc.add_argument("--to", dest="stop", type=float, default=180.0, metavar="DEG", help="2d: last angle")
-    rc.add_argument("--config", metavar="FILE.toml", help="2d: parameters; 3d: its [s4] table")
+    rc.add_argument("--config", metavar="FILE.toml", help="2d: parameters; 3d: its [shoulder3d] table")
     _add_output(rc)
-    r3 = sub.add_parser("recruit3d", help="3D recruitment (seed 000): pseudo-inverse and null-space QP",
-                        description="Drive the 3D rigid shoulder of seed 000 through a movement (slow, "
+    r3 = sub.add_parser("recruit3d", help="3D recruitment (Terrier et al. 2010): pseudo-inverse and null-space QP",
+                        description="Drive the 3D rigid shoulder of Terrier et al. 2010 through a movement (slow, "
                         "rotation, fast, invivo, or a .mot/.csv file with plane_elv, shoulder_elv, "
                         "axial_rot in degrees) and write OUT/recruit3d.csv (per frame: angles, Q, "
                         "forces and % Fmax, reaction in thorax and glenoid frames, %BW, glenoid-plane "
@@ -210,8 +210,9 @@ def build_parser() -> argparse.ArgumentParser:
     r3.add_argument("--hand-mass", type=float, default=0.0, metavar="KG", help="handheld mass at 0.64 m")
     _add_columns(r3)
     r3.add_argument("--step", type=float, default=0.01, metavar="S", help="time step of the paper's movements (s)")
-    r3.add_argument("--config", metavar="FILE.toml", help="its [s4] table overrides seed 000 Table 1 "
-                    "(scalars of Shoulder3DParameters and [s4.muscles.NAME] tables)")
+    r3.add_argument("--config", metavar="FILE.toml", help="its [shoulder3d] table overrides "
+                    "Terrier et al. 2010 Table 1 "
+                    "(scalars of Shoulder3DParameters and [shoulder3d.muscles.NAME] tables)")
     _add_output(r3)
     return parser
 
@@ -219,13 +220,12 @@ def build_parser() -> argparse.ArgumentParser:
 def _cmd_recruit3d(args) -> int:
     from pathlib import Path
 
+    from ..io.config import load_3d_parameters
     from ..io.files import ensure_dir, prepare_output, write_json, write_table
-    from ..shoulder3d.movements import paper_movement, read_motion
-    from ..shoulder3d.parameters import Shoulder3DParameters
     from ..plotting.shoulder import plot_recruit3d
     from ..shoulder3d.motion_run import run_motion
-
-    from ..io.config import load_3d_parameters
+    from ..shoulder3d.movements import paper_movement, read_motion
+    from ..shoulder3d.parameters import Shoulder3DParameters
 
     base = load_3d_parameters(args.config) if args.config else Shoulder3DParameters()
     try:
@@ -314,7 +314,7 @@ def _study_stability(args) -> int:
     return EXIT_OK
 
 
-def _stability(args) -> "Stability":
+def _stability(args) -> Stability:
     text = str(args.reserve_weight).strip().lower()
     if text == "none":
         reserve = None

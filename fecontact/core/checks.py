@@ -38,7 +38,9 @@ def choice(field: str, value, allowed):
 def _interval(low, high, low_open, high_open) -> str:
     def fmt(x):
         return "inf" if x == math.inf else "-inf" if x == -math.inf else f"{x:g}"
-    return f"{'(' if low_open or low == -math.inf else '['}{fmt(low)}, {fmt(high)}{')' if high_open or high == math.inf else ']'}"
+    left = "(" if low_open or low == -math.inf else "["
+    right = ")" if high_open or high == math.inf else "]"
+    return f"{left}{fmt(low)}, {fmt(high)}{right}"
 
 
 

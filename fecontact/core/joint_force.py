@@ -1,4 +1,4 @@
-"""The result table of every sweep (SPEC section 6): column names, their order, and the
+"""The result table of every sweep: column names, their order, and the
 glenohumeral-force quantities every model derives the same way."""
 
 from __future__ import annotations

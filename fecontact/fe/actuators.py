@@ -9,7 +9,7 @@ connector, with its tension as the multiplier."""
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

@@ -18,8 +18,8 @@ from __future__ import annotations
 import numpy as np
 from skfem import Basis, ElementQuad1, ElementVector
 
-from .materials import NeoHookean, det2, inv_t2
 from .contribution import DofTerms
+from .materials import NeoHookean, det2, inv_t2
 
 
 class HyperelasticContinuum:

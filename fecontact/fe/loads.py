@@ -7,7 +7,7 @@ reported so that its smallness can be checked)."""
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

@@ -28,7 +28,7 @@ class NeoHookean:
     bulk_modulus: float = 34.8
 
     @classmethod
-    def from_poisson(cls, c10: float, poisson: float) -> "NeoHookean":
+    def from_poisson(cls, c10: float, poisson: float) -> NeoHookean:
         mu = 2.0 * c10
         return cls(c10, 2.0 * mu * (1.0 + poisson) / (3.0 * (1.0 - 2.0 * poisson)))
 

@@ -44,7 +44,7 @@ class PointSet:
         node is at ``reference`` with DOFs ``(cx, cy, theta)``."""
         return self._add(x0, dofs, np.asarray(x0, dtype=float) - np.asarray(reference, dtype=float))
 
-    def freeze(self) -> "PointSet":
+    def freeze(self) -> PointSet:
         self.X0 = np.array(self._x0).reshape(-1, 2)
         self.dofs = np.array(self._dofs, dtype=np.int64).reshape(-1, 3)
         self.offset = np.array(self._s).reshape(-1, 2)

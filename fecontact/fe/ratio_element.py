@@ -1,4 +1,4 @@
-"""The ratio user element of seed 001 (Fig. 1): one element, six node pairs.
+"""The ratio user element of Terrier et al. 2008 (Fig. 1): one element, six node pairs.
 
 Pair 0 (nodes 1-2) is the force captor inside the middle deltoid: a stiff spring whose
 elongation gives F_MD = k_c (L_c - L_c0). Every other pair K (insertion side i, origin side
@@ -10,7 +10,7 @@ dN_K/dx = r_K k_c (+-e_c). Ratios are constants or functions of the load step.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

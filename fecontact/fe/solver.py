@@ -10,8 +10,9 @@ failure stops with a message saying where and why, keeping every converged targe
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 import scipy.sparse.linalg as spla

@@ -15,16 +15,14 @@ from pathlib import Path
 
 import tomli_w
 
+from ..core.muscles import MUSCLES
 from ..errors import InputError
 from ..shoulder2d.fe_parameters import FEParameters
-from ..core.muscles import MUSCLES
 from ..shoulder2d.parameters import ShoulderParameters, parameters_to_mapping
 
-
-
-SECTIONS = ("fe", "s4")
+SECTIONS = ("fe", "shoulder3d")
 """Tables of a config file read by their own loaders: [fe] finite-element settings,
-[s4] the 3D model of seed 000 (its own scalars and [s4.muscles.NAME] tables)."""
+[shoulder3d] the 3D model of Terrier et al. 2010 (its own scalars and [shoulder3d.muscles.NAME] tables)."""
 
 
 def parameters_from_mapping(data: dict, base=None, where: str = ""):
@@ -68,14 +66,14 @@ def _muscles_from_mapping(data, base: dict, where: str = "") -> dict:
 
 
 def load_3d_parameters(path):
-    """The [s4] table of a config file on top of seed 000's Table 1."""
+    """The [shoulder3d] table of a config file on top of Terrier et al. 2010's Table 1."""
     from ..shoulder3d.parameters import Shoulder3DParameters
 
     data = read_toml(path)
     try:
-        return parameters_from_mapping(data.get("s4", {}), Shoulder3DParameters(), where="s4.")
+        return parameters_from_mapping(data.get("shoulder3d", {}), Shoulder3DParameters(), where="shoulder3d.")
     except InputError as err:
-        field = err.field if err.field.startswith("s4.") else f"s4.{err.field}"
+        field = err.field if err.field.startswith("shoulder3d.") else f"shoulder3d.{err.field}"
         raise InputError(f"{path}: {field}", err.problem) from None
 
 

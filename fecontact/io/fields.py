@@ -76,7 +76,7 @@ def write_fields(model, sweep, out_dir) -> list[Path]:
             cartilage_vtu(model, u, a, out / names[-1][1])
         names.append(("bodies", f"bodies_{k:04d}.vtu"))
         bodies_vtu(model, u, a, out / names[-1][1])
-        for part, (label, fname) in enumerate(names):
+        for part, (_label, fname) in enumerate(names):
             entries.append(f'    <DataSet timestep="{a:g}" group="" part="{part}" file="fields/{fname}"/>')
             written.append(out / fname)
     pvd = Path(out_dir) / "fields.pvd"

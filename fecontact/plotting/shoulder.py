@@ -9,11 +9,10 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-from ..core.muscles import MUSCLES  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ..core.joint_force import RIM_ANGLE_DEG  # noqa: E402
+from ..core.muscles import MUSCLES  # noqa: E402
 
 
 def shade_rims(ax, label: str | None = None) -> None:
@@ -133,7 +132,7 @@ def plot_study(results: dict, path, title: str) -> None:
 
 
 def plot_load_study(rows: dict, curves: dict, path) -> None:
-    """Fig. 3 of seed 001: translation against abduction per mass, and the maximal
+    """Fig. 3 of Terrier et al. 2008: translation against abduction per mass, and the maximal
     translation against the handheld mass."""
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     for name, t in curves.items():
@@ -142,7 +141,7 @@ def plot_load_study(rows: dict, curves: dict, path) -> None:
     ax.set(xlabel="abduction alpha (deg)", ylabel="head translation (mm, + superior)")
     ax.legend(fontsize=8)
     ax2.plot(rows["hand_mass_kg"], rows["max_translation_mm"], "ko-", label="fecontact")
-    ax2.plot([0, 10], [0.5, 0.9], "r*", ms=10, label="seed 001 (0.5 and 0.9 mm)")
+    ax2.plot([0, 10], [0.5, 0.9], "r*", ms=10, label="Terrier et al. 2008 (0.5 and 0.9 mm)")
     ax2.set(xlabel="handheld mass (kg)", ylabel="maximal superior translation (mm)")
     ax2.legend(fontsize=8)
     for a in (ax, ax2):
@@ -151,7 +150,7 @@ def plot_load_study(rows: dict, curves: dict, path) -> None:
 
 
 def plot_fig2(tables: dict, path) -> None:
-    """Seed 001 Fig. 2: F_GH (%BW) and contact angle for the algebraic, BS and AC models."""
+    """Terrier et al. 2008 Fig. 2: F_GH (%BW) and contact angle for the algebraic, BS and AC models."""
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
     styles = {"algebraic": ("k-", None), "BS": ("bo", 3), "AC": ("r^", 3)}
     for name, t in tables.items():
@@ -180,7 +179,7 @@ def plot_pressure_profiles(profiles: dict, arc_mm, path) -> None:
 
 
 def plot_recruit3d(table: dict, path, title: str = "") -> None:
-    """Seed 000 Fig. 4 style: muscle forces (% Fmax) and joint reaction (%BW) against elevation."""
+    """Terrier et al. 2010 Fig. 4 style: muscle forces (% Fmax) and joint reaction (%BW) against elevation."""
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     muscles_and_joint(ax, ax2, -table["theta_deg"], {m: table[f"F_{m}_pct_Fmax"] for m in MUSCLES},
                       100 * table["R_BW"], "elevation (deg)", "muscle force (% Fmax)", "joint reaction (%BW)")
@@ -190,7 +189,7 @@ def plot_recruit3d(table: dict, path, title: str = "") -> None:
 
 
 def plot_translation(table: dict, path, title: str = "") -> None:
-    """Seed 001 Fig. 3 left: head translation, with peak pressure and contact width."""
+    """Terrier et al. 2008 Fig. 3 left: head translation, with peak pressure and contact width."""
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     a = table["alpha_deg"]
     ax.plot(a, table["translation_mm"], "k-")

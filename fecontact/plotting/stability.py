@@ -1,5 +1,5 @@
 """Figures of the stability formulations: GH force magnitude against the in vivo force
-(seed 002 Fig. 3), its errors (Fig. 3d), its direction on the glenoid plane with the
+(Hasan et al. 2025 Fig. 3), its errors (Fig. 3d), its direction on the glenoid plane with the
 perimeters (Fig. 4), the sensitivity runs (Fig. 6, Fig. 10), and one recruitment run."""
 
 from __future__ import annotations
@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.muscles import MUSCLES
-from .shoulder import _save, muscles_and_joint, plt
 from ..stability.formulations import FORMULATIONS, Stability, perimeter_limit
+from .shoulder import _save, muscles_and_joint, plt
 
 COLORS = dict(zip(FORMULATIONS, plt.get_cmap("tab10").colors))
 
@@ -38,7 +38,7 @@ def plot_magnitudes(tables: dict, meas_all: dict, path, body_weight_N: float) ->
 
 
 def plot_errors(rows, path) -> None:
-    """Bars: largest over- and underestimation; dots: RMSE (seed 002 Fig. 3d)."""
+    """Bars: largest over- and underestimation; dots: RMSE (Hasan et al. 2025 Fig. 3d)."""
     tasks = list(dict.fromkeys(r["task"] for r in rows))
     base = [r for r in rows if r["u"] == 3.0 and r["scale"] == 1.0]
     fig, ax = plt.subplots(figsize=(11, 4), constrained_layout=True)
@@ -127,7 +127,7 @@ def plot_coupling(curves: dict, path) -> None:
 
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
     shade_rims(ax, "beyond the rims")
-    for name, (rigid, table, idx) in curves.items():
+    for name, (rigid, table, _idx) in curves.items():
         c = COLORS.get(name, "k")
         ax.plot(rigid["alpha_deg"], rigid["contact_angle_deg"], "--", color=c, lw=1)
         ok = table["converged"] > 0

@@ -1,4 +1,4 @@
-"""S1: the closed-form 2D ball-socket model of seed 001, Appendix A, vectorised over
+"""The closed-form 2D ball-socket model of Terrier et al. 2008, Appendix A, vectorised over
 abduction angles.
 
 Each muscle force is r_K F_MD; moment equilibrium about the head centre gives F_MD
@@ -12,13 +12,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError, SolverError
 from ..core.geometry import cross
+from ..core.joint_force import gh_columns
+from ..core.muscles import MUSCLES
+from ..errors import InputError, SolverError
 from .loads import external_loads
 from .muscle_lines import MuscleLines, muscle_lines
-from ..core.muscles import MUSCLES
 from .parameters import ShoulderParameters
-from ..core.joint_force import gh_columns
 
 ANGLE_RANGE_DEG = (0.0, 180.0)
 
@@ -49,7 +49,7 @@ class AlgebraicResult:
         return self.lines.wrapped[:, MUSCLES.index(name)]
 
     def table(self) -> dict[str, np.ndarray]:
-        """Columns of the result table (SPEC section 6)."""
+        """Columns of the result table."""
         cols = {"alpha_deg": self.alpha_deg, "alpha_gh_deg": self.alpha_gh_deg,
                 "alpha_st_deg": self.alpha_st_deg}
         cols.update({f"F_{m}_N": self.muscle_forces[:, k] for k, m in enumerate(MUSCLES)})

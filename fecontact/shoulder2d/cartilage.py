@@ -28,12 +28,12 @@ class CartilageLayer:
     components: list = field(default_factory=list, init=False)
 
     @classmethod
-    def default(cls, fe, mesh=None) -> "CartilageLayer":
+    def default(cls, fe, mesh=None) -> CartilageLayer:
         mesh = mesh if mesh is not None else cartilage_mesh(fe.mesh_size_mm, LayerGeometry.from_fe(fe))
         check_mesh(mesh, "cartilage mesh")
         return cls(mesh, NeoHookean(fe.c10_MPa, fe.bulk_modulus_MPa), fe.thickness_mm, fe.head_radius_mm)
 
-    def attach(self, dm, ps, head_centre: int, fe) -> "CartilageLayer":
+    def attach(self, dm, ps, head_centre: int, fe) -> CartilageLayer:
         probe = HyperelasticContinuum(self.mesh, self.material, self.thickness_mm)
         block = dm.add("cartilage", probe.size)
         self.cont = HyperelasticContinuum(self.mesh, self.material, self.thickness_mm, offset=int(block[0]))

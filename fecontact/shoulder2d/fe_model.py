@@ -1,4 +1,4 @@
-"""The 2D finite-element shoulder model of seed 001 (SPEC section 3), composed from the
+"""The 2D finite-element shoulder model of Terrier et al. 2008, composed from the
 kernel: the humerus as a rigid body, the MD and SS as truss chains wrapping on rigid
 circles riding on the humerus, the MD force captor and connector, the ratio element, the
 loads, and (articular contact) the cartilage layer against the rigid head.
@@ -15,7 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .cable_paths import path_length, wrapped_path
+from ..core.geometry import rotate, unit
+from ..core.muscles import MUSCLES
 from ..errors import InputError
 from ..fe.actuators import PrescribedAngle, TensionConnector
 from ..fe.assembly import DofMap, System
@@ -26,10 +27,9 @@ from ..fe.ratio_element import RatioElement
 from ..fe.solver import MarchOptions, NewtonOptions, StepRecord, march, newton
 from ..fe.truss import Truss
 from ..result import Result
+from .cable_paths import path_length, wrapped_path
 from .fe_parameters import FEParameters
-from ..core.geometry import rotate, unit
 from .loads import gravity_direction
-from ..core.muscles import MUSCLES
 from .parameters import ShoulderParameters
 
 MOMENT_LENGTH_MM = 100.0          # moments divided by this in the convergence test
@@ -255,7 +255,7 @@ class ShoulderFE:
             out.update(self.cartilage.contact_outputs(st))
         return out
 
-    def sweep(self, alpha_deg, on_step=None) -> "FESweep":
+    def sweep(self, alpha_deg, on_step=None) -> FESweep:
         """Solve at every angle of ``alpha_deg`` (degrees, in the given order), starting
         from the stress-free state at 0 degrees. Stops at the first angle that cannot be
         solved; every converged angle is kept. With a free head, see ``sweep_free``."""
@@ -266,7 +266,7 @@ class ShoulderFE:
         result.body_weight_N = self.params.body_weight_N
         return result
 
-    def _march_sweep(self, alpha_deg, system, u0, start, on_step=None, check=True) -> "FESweep":
+    def _march_sweep(self, alpha_deg, system, u0, start, on_step=None, check=True) -> FESweep:
         fe = self.fe
         opts = NewtonOptions(atol=fe.newton_atol_N, max_iter=fe.newton_max_iter)
         gap = max(np.max(np.abs(np.diff(np.concatenate([[0.0], alpha_deg])))), 1e-9)
@@ -287,7 +287,7 @@ class ShoulderFE:
         return _fe_sweep(rows, res.success, res.message, res.failed_at, res.nit + res.wasted_iterations,
                        time.perf_counter() - t0, [r.x for r in res.steps])
 
-    def sweep_free(self, alpha_deg, on_step=None) -> "FESweep":
+    def sweep_free(self, alpha_deg, on_step=None) -> FESweep:
         """Articular contact. The stress-free start (head at O, muscles slack) is no
         equilibrium for a free head, so: solve with the head pinned up to a seed angle (the
         first requested angle of at least ``SEED_MIN_DEG``), release it into contact there,

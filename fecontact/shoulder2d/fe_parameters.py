@@ -1,4 +1,4 @@
-"""Parameters of the finite-element shoulder models (SPEC section 3) that the algebraic
+"""Parameters of the finite-element shoulder models that the algebraic
 model does not have: cable discretisation, force captor, cartilage layer, material,
 contact and solver settings. Every field is validated; defaults documented per field."""
 
@@ -74,5 +74,5 @@ class FEParameters:
             raise checks.InputError("articular_radius_mm", f"{self.articular_radius_mm:g} must exceed "
                                     f"head_radius_mm ({self.head_radius_mm:g})")
 
-    def replace(self, **changes) -> "FEParameters":
+    def replace(self, **changes) -> FEParameters:
         return dataclasses.replace(self, **changes)

@@ -1,4 +1,4 @@
-"""The glenoid cartilage layer (SPEC section 3): generation, files, and checks.
+"""The glenoid cartilage layer: generation, files, and checks.
 
 The layer lies between the articular circle (radius R_a, centre (R_a - R_h, 0): it touches
 the head of radius R_h centred at O at the glenoid middle) and the bone circle (radius R_b,
@@ -42,7 +42,7 @@ class LayerGeometry:
         return np.array([self.bone_radius_mm - self.head_radius_mm - self.mid_thickness_mm, 0.0])
 
     @classmethod
-    def from_fe(cls, fe) -> "LayerGeometry":
+    def from_fe(cls, fe) -> LayerGeometry:
         return cls(fe.head_radius_mm, fe.articular_radius_mm, fe.bone_radius_mm,
                    fe.cartilage_mid_mm, fe.rim_angle_deg)
 

@@ -1,6 +1,6 @@
 """Lines of action of the six muscles on a humerus rotating about a fixed head centre:
 straight from the insertion to the origin, or wrapped on a circle centred on the head
-(seed 001, Appendix A, Eqs. 5-13 in general form)."""
+(Terrier et al. 2008, Appendix A, Eqs. 5-13 in general form)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Parameters of the 2D shoulder models (seed 001, Table A1), typed and validated.
+"""Parameters of the 2D shoulder models (Terrier et al. 2008, Table A1), typed and validated.
 
 Frame fixed to the scapula, origin at the humeral head centre in the initial position,
 x lateral (the glenoid faces +x), y superior; mm, N, kg. Origins are fixed to the
@@ -14,8 +14,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core import checks
-from ..core.muscles import MUSCLE_NAMES, MUSCLES, REFERENCE_MUSCLE
+from ..core.muscles import MUSCLES, REFERENCE_MUSCLE
 from ..errors import InputError
+
 
 @dataclass(frozen=True)
 class Muscle2D:
@@ -33,7 +34,7 @@ class Muscle2D:
     wrap_radius_mm: float | None = None
     wrap_sense: int = 1
 
-    def checked(self, name: str) -> "Muscle2D":
+    def checked(self, name: str) -> Muscle2D:
         f = f"muscles.{name}"
         origin = checks.point(f"{f}.origin_mm", self.origin_mm)
         insertion = checks.point(f"{f}.insertion_mm", self.insertion_mm)
@@ -55,7 +56,7 @@ class Muscle2D:
 
 
 def _table_a1() -> dict[str, Muscle2D]:
-    # Seed 001, Table A1 (PD insertion symbols swapped in print: its value is (20, -90)).
+    # Terrier et al. 2008, Table A1 (PD insertion symbols swapped in print: its value is (20, -90)).
     return {
         "MD": Muscle2D((2.0, 33.0), (20.0, -90.0), 1.0, 30.0),
         "AD": Muscle2D((-15.0, 29.0), (20.0, -90.0), 0.8),
@@ -68,7 +69,7 @@ def _table_a1() -> dict[str, Muscle2D]:
 
 @dataclass(frozen=True)
 class ShoulderParameters:
-    """Everything the 2D models share. Defaults: seed 001 Table A1.
+    """Everything the 2D models share. Defaults: Terrier et al. 2008 Table A1.
 
     arm_mass_kg: arm mass (3.75 kg, 5 % of 75 kg), its weight acts at arm_com_mm on the
     humeral axis. hand_mass_kg: handheld mass at hand_distance_mm on the humeral axis.
@@ -113,7 +114,7 @@ class ShoulderParameters:
         return gh, alpha - gh
 
     # -- variants ------------------------------------------------------------------------
-    def with_ratios(self, **ratios: float) -> "ShoulderParameters":
+    def with_ratios(self, **ratios: float) -> ShoulderParameters:
         """A copy with some ratios replaced, e.g. ``p.with_ratios(SS=0.3)``."""
         muscles = dict(self.muscles)
         for name, r in ratios.items():
@@ -122,7 +123,7 @@ class ShoulderParameters:
             muscles[name] = dataclasses.replace(muscles[name], ratio=r)
         return dataclasses.replace(self, muscles=muscles)
 
-    def with_deficient(self, names) -> "ShoulderParameters":
+    def with_deficient(self, names) -> ShoulderParameters:
         """A copy with the ratios of the deficient muscles set to zero."""
         names = list(names)
         for name in names:
@@ -132,7 +133,7 @@ class ShoulderParameters:
                                  + (" (MD is the reference muscle)" if name == REFERENCE_MUSCLE else ""))
         return self.with_ratios(**{n: 0.0 for n in names})
 
-    def replace(self, **changes) -> "ShoulderParameters":
+    def replace(self, **changes) -> ShoulderParameters:
         return dataclasses.replace(self, **changes)
 
 

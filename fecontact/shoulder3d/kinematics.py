@@ -1,4 +1,4 @@
-"""Kinematics and inverse dynamics of the 3D arm (seed 000), in Table 1 axes.
+"""Kinematics and inverse dynamics of the 3D arm (Terrier et al. 2010), in Table 1 axes.
 
 Orientation R(q) = Rz(phi) Ry(theta) Rz(psi) (scipy.spatial.transform, intrinsic 'ZYZ').
 World angular velocity omega = J(q) qdot with J = [e_z, Rz(phi) e_y, Rz(phi) Ry(theta) e_z];
@@ -60,8 +60,8 @@ def scapula_rotation(angle) -> np.ndarray:
 
 def inertia_joint(p: Shoulder3DParameters) -> np.ndarray:
     """Body-frame inertia about the joint centre (kg m^2) of the arm and a hand mass."""
-    m, l = p.arm_mass_kg, p.arm_com_m
-    it = p.inertia_transverse + m * l**2 + p.hand_mass_kg * p.hand_distance_m**2
+    m, d = p.arm_mass_kg, p.arm_com_m
+    it = p.inertia_transverse + m * d**2 + p.hand_mass_kg * p.hand_distance_m**2
     return np.diag([it, it, p.inertia_long])
 
 

@@ -8,12 +8,11 @@ import time
 
 import numpy as np
 
-from .recruitment import arm_state, recruit_state
-from .movements import Motion
+from ..core.joint_force import glenoid_split, shear_ratio
 from ..core.muscles import MUSCLES
+from .movements import Motion
 from .parameters import Shoulder3DParameters
-from ..core.joint_force import shear_ratio
-from ..core.joint_force import glenoid_split
+from .recruitment import arm_state, recruit_state
 
 
 def reaction_columns(reaction, glenoid, body_weight_N) -> dict:

@@ -1,8 +1,8 @@
 """The Orthoload S8R in vivo data (fecontact/data/orthoload_s8r, CC0; see its README) and
-how they drive the 3D model of seed 000.
+how they drive the 3D model of Terrier et al. 2010.
 
 Mapping (stated once, here):
-- Subject: body weight 830 N (the %BW unit). The arm is seed 000's scaled by 830 / 750 in
+- Subject: body weight 830 N (the %BW unit). The arm is Terrier et al. 2010's scaled by 830 / 750 in
   mass (weight 41.5 N, inertias x 1.107), lengths unchanged (the subject's 173 cm is close
   to the model's unstated size); the 2.4 kg dumbbell sits at the hand, 0.64 m from the
   joint on the humeral axis (the model has no elbow: the recorded 20-30 degrees of elbow
@@ -21,8 +21,8 @@ Mapping (stated once, here):
   (Xg anterior, Yg superior, Zg lateral; compression is -Fgz). Direction on the glenoid
   plane: (Fgy, Fgx) / -Fgz (superior, anterior), as the model's. Time 0 of the motion is the
   first row of the force file; trials are cut to 4.0 s (lateral), 4.5 s (anterior) and
-  3.4 s (posterior raise), as seed 002 did; measured magnitudes are interpolated to the
-  kinematic frames (the 200 Hz filter of seed 002 is far above both files' content and is
+  3.4 s (posterior raise), as Hasan et al. 2025 did; measured magnitudes are interpolated to the
+  kinematic frames (the 200 Hz filter of Hasan et al. 2025 is far above both files' content and is
   not repeated).
 """
 

@@ -1,7 +1,7 @@
-"""Parameters of the 3D rigid shoulder model of seed 000 (Table 1), typed and validated.
+"""Parameters of the 3D rigid shoulder model of Terrier et al. 2010 (Table 1), typed and validated.
 
 Axes (Table 1): X lateral, Y anterior, Z superior, origin at the joint centre; the 2D
-model of seed 001 is the XZ plane. Origins are fixed to the scapula, insertions given in
+model of Terrier et al. 2008 is the XZ plane. Origins are fixed to the scapula, insertions given in
 the initial position (arm hanging); mm, cm^2, N, kg m^2.
 
 Euler angles (the only place the mapping to ISB is stated): the paper's ISB Y-X-Y sequence
@@ -20,8 +20,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core import checks
-from ..errors import InputError
 from ..core.muscles import MUSCLES
+from ..errors import InputError
 
 
 @dataclass(frozen=True)
@@ -31,7 +31,7 @@ class Muscle3D:
     origin_mm: tuple[float, float, float]
     wrap_radius_mm: float
 
-    def checked(self, name: str) -> "Muscle3D":
+    def checked(self, name: str) -> Muscle3D:
         f = f"muscles.{name}"
         pcsa = checks.number(f"{f}.pcsa_cm2", self.pcsa_cm2, low=0.0, low_open=True)
         r = checks.number(f"{f}.wrap_radius_mm", self.wrap_radius_mm, low=0.0, low_open=True)
@@ -104,5 +104,5 @@ class Shoulder3DParameters:
     def arm_mass_kg(self) -> float:
         return self.arm_weight_N / self.gravity_m_s2
 
-    def replace(self, **changes) -> "Shoulder3DParameters":
+    def replace(self, **changes) -> Shoulder3DParameters:
         return dataclasses.replace(self, **changes)

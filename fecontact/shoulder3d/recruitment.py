@@ -1,4 +1,4 @@
-"""S4: muscle recruitment of the 3D rigid shoulder (seed 000): moment-arm matrix from
+"""Muscle recruitment of the 3D rigid shoulder (Terrier et al. 2010): moment-arm matrix from
 spherical wrapping, W = J^T B, pseudo-inverse W+ = E^-1 W^T (W E^-1 W^T)^-1 with
 E = diag(1/PCSA^2), then the null-space QP for 0 <= F <= Fmax (Eq. 12-17), and the joint
 reaction from Eq. 18.
@@ -24,8 +24,8 @@ import qpsolvers
 import scipy.sparse as sp
 from scipy.optimize import linprog
 
-from .kinematics import generalized_force, jacobian, point_acceleration, rotation, scapula_rotation
 from ..core.muscles import MUSCLES
+from .kinematics import generalized_force, jacobian, point_acceleration, rotation, scapula_rotation
 from .parameters import Shoulder3DParameters
 from .wrapping import sphere_wrap
 
@@ -69,7 +69,7 @@ def glenoid_frame(p: Shoulder3DParameters, theta, scapula=None) -> np.ndarray:
 def arm_state(p: Shoulder3DParameters, q, qdot, qddot, scapula=None) -> ArmState:
     """The frames' geometry and dynamics; ``scapula``: measured scapular rotations about Y
     (rad, one per frame), else the rhythm. The scapula's own motion is not in the dynamics
-    (seed 000 moves only the origins with it)."""
+    (Terrier et al. 2010 moves only the origins with it)."""
     q, qdot, qddot = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (q, qdot, qddot))
     R = rotation(q)
     sc = scapula_angle(p, q[:, 1], scapula)

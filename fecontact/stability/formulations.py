@@ -1,4 +1,4 @@
-"""Glenohumeral stability formulations of seed 002 (S5): their names, parameters and the
+"""Glenohumeral stability formulations of Hasan et al. 2025: their names, parameters and the
 functions of the joint force they use, in one place.
 
 The force is the one the humerus applies to the glenoid, split in the glenoid frame into
@@ -6,9 +6,9 @@ the compression c (along the inward normal, towards the cavity; c > 0 is a stabl
 compressed joint) and the shear vector v in the glenoid plane, components (superior,
 anterior) in 3D and (superior,) in 2D. Its direction on the glenoid plane is v / c (the
 tangent of its angle to the normal; times the head-to-glenoid distance it is where the
-line of action meets the glenoid plane, seed 002 Eq. 15), and r_sc = |v| / c (Eq. 6).
+line of action meets the glenoid plane, Hasan et al. 2025 Eq. 15), and r_sc = |v| / c (Eq. 6).
 
-Polynomial limit L(beta) (SPEC section 5, from the seed's published code): beta is the
+Polynomial limit L(beta): beta is the
 polar angle of the direction on the glenoid plane measured from superior (beta = 0)
 towards anterior (beta = 90), inferior 180, posterior 270, in degrees 0..360. That
 orientation is the one that puts the fit's minima at the anterior (27 %) and posterior
@@ -18,7 +18,7 @@ concavity-compression tests have them.
 Curve penalty: the cavity is a sphere of radius R (R = (h^2/4 + s^2) / (2 s) = 101 mm for
 height h = 40 mm and depth s = 2 mm) whose centre lies on the glenoid axis, R - d_hg beyond
 the head centre (d_hg: head centre to cavity centre); alpha is the angle of the force to
-the cavity normal where its line of action meets the cavity (seed 002 Eqs. 16-17).
+the cavity normal where its line of action meets the cavity (Hasan et al. 2025 Eqs. 16-17).
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ class Stability:
     """A formulation and its parameters. ``u``: penalty weight (conditional, planar,
     curve). ``scale``: perimeter scale, multiplying every stability limit (circle, ellipse,
     polynomial, and the conditional threshold). ``reserve_weight``: weight v of the squared
-    reserve moments (N m) beside the muscles' squared activations (seed 002 uses 10); None:
+    reserve moments (N m) beside the muscles' squared activations (Hasan et al. 2025 uses 10); None:
     no reserves, frames without a muscle solution are reported infeasible."""
 
     name: str = "none"
@@ -72,7 +72,7 @@ class Stability:
     def curve_radius_mm(self) -> float:
         return (self.glenoid_height_mm**2 / 4 + self.glenoid_depth_mm**2) / (2 * self.glenoid_depth_mm)
 
-    def replace(self, **changes) -> "Stability":
+    def replace(self, **changes) -> Stability:
         return dataclasses.replace(self, **changes)
 
 

@@ -1,17 +1,17 @@
-"""Static-optimisation muscle recruitment with a glenohumeral stability formulation (S5),
+"""Static-optimisation muscle recruitment with a glenohumeral stability formulation,
 for one frame of the 3D model or one angle of the 2D model.
 
 Unknowns x = (F, m): the muscle forces F (0 <= F <= Fmax) and, optionally, one reserve
 moment m per coordinate (N m, free). Equilibrium W F + m = Q. Cost: sum (F / Fmax)^2 (the
-squared activations of seed 002; the same minimiser as seed 000's sum (F / PCSA)^2, Fmax
+squared activations of Hasan et al. 2025; the same minimiser as Terrier et al. 2010's sum (F / PCSA)^2, Fmax
 being proportional to PCSA) + v |m|^2, plus the formulation's penalty. The force on the
 glenoid is affine in F: compression c = c0 + Cc F, shear v = v0 + V F (see stability.py).
 
 Two solution paths:
 - convex (Clarabel, global optimum): none (QP), point (linear equalities), circle and
   ellipse (second-order cones). The planar penalty u r^2 = u |v|^2 / c^2 is NOT convex in F
-  (its Hessian in (v, c) is indefinite), contrary to SPEC section 5's "quadratic-over-
-  linear"; it is still solved globally, as min over t of [min J subject to |v| <= t c] +
+  (its Hessian in (v, c) is indefinite), although it is often called
+  "quadratic-over-linear"; it is still solved globally, as min over t of [min J subject to |v| <= t c] +
   u t^2, a one-dimensional search over a family of cone programs. The conditional penalty
   is the better of the circle solution and that search restricted to t >= the limit.
 - nonlinear (scipy SLSQP with analytic gradients, warm-started from the previous frame
@@ -30,10 +30,9 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import minimize, minimize_scalar
 
+from ..core.joint_force import glenoid_split, shear_ratio
 from ..core.muscles import MUSCLES
-from ..core.joint_force import shear_ratio
 from .formulations import PERIMETERS, Stability, curve_tan2, direction_angle_deg, inside, polynomial_limit
-from ..core.joint_force import glenoid_split
 
 R_SC_MAX = 20.0
 """Upper end of the penalty scan: beyond it u r^2 outweighs any muscle cost (<= 6 + reserves)."""
@@ -263,7 +262,8 @@ def _nonlinear_problem(prob: FrameProblem, s: Stability, branch: str):
 
     A_eq = np.hstack([prob.W, np.eye(prob.k)[:, :nres]])
     cons = [{"type": "eq", "fun": lambda x: A_eq @ x - prob.Q, "jac": lambda x: A_eq},
-            {"type": "ineq", "fun": lambda x: np.atleast_1d(cv(x)[0] - eps), "jac": lambda x: lift(1.0, 0 * prob.v0)[None]}]
+            {"type": "ineq", "fun": lambda x: np.atleast_1d(cv(x)[0] - eps),
+             "jac": lambda x: lift(1.0, 0 * prob.v0)[None]}]
     if branch == "point":
         cons.append({"type": "eq", "fun": lambda x: cv(x)[1],
                      "jac": lambda x: np.hstack([prob.V, np.zeros((prob.V.shape[0], nres))])})
@@ -379,7 +379,8 @@ def solve_frame(prob: FrameProblem, s: Stability, previous=None, path: str = "au
         x, status, it = (None, "", 0) if previous is None else solve_nonlinear(prob, s, [previous])
         if x is None:
             neighbours = {"polynomial": [s.replace(name="circle", circle_limit=POLYNOMIAL_MIN)],
-                          "curve": [s.replace(name="none"), s.replace(name="point")]}.get(s.name, [s.replace(name="none")])
+                          "curve": [s.replace(name="none"), s.replace(name="point")]}.get(
+                              s.name, [s.replace(name="none")])
             x, status, it2 = solve_nonlinear(prob, s, [solve_convex(prob, nb)[0] for nb in neighbours])
             it += it2
         used = "nonlinear"
@@ -413,6 +414,7 @@ def frame_columns(frames, forces) -> dict:
         out["direction_ap"] = direction[:, 1]
     for name in PERIMETERS:
         out[f"inside_{name}"] = np.where(np.isnan(comp), np.nan,
-                                         inside(name, np.nan_to_num(shear), np.nan_to_num(comp), Stability())).astype(float)
+                                         inside(name, np.nan_to_num(shear), np.nan_to_num(comp),
+                                                Stability())).astype(float)
     out["solve_ms"] = np.array([1e3 * f.solve_s for f in frames])
     return out

@@ -1,9 +1,10 @@
-"""2D muscle recruitment on the algebraic model's geometry (S1, seed 001): at each abduction
+"""2D muscle recruitment on the algebraic model's geometry (Terrier et al. 2008): at each abduction
 angle, minimise sum (F_i / Fmax_i)^2 (plus a stability formulation) subject to moment
 equilibrium about the fixed head centre and 0 <= F <= Fmax, instead of prescribing the
 ratios r_K.
 
-The 2D model of seed 001 is the XZ plane of seed 000, so the strengths come from seed 000
+The 2D model of Terrier et al. 2008 is the XZ plane of Terrier et al. 2010, so the strengths
+come from Terrier et al. 2010
 Table 1: Fmax = 40 N/cm^2 x PCSA. The glenoid face is the scapula frame's y axis (normal
 +x, superior +y): the compression is F_GH,x and the superior shear of the force on the
 glenoid is -F_GH,y (so v / c = tan of the contact angle beta of results.py).
@@ -14,14 +15,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.geometry import cross
+from ..core.joint_force import gh_columns
+from ..core.muscles import MUSCLES
+from ..shoulder2d.algebraic import check_angles
 from ..shoulder2d.loads import external_loads
 from ..shoulder2d.muscle_lines import muscle_lines
-from ..core.muscles import MUSCLES
 from ..shoulder2d.parameters import ShoulderParameters
 from ..shoulder3d.parameters import Shoulder3DParameters
-from ..core.joint_force import gh_columns
 from ..stability.formulations import Stability
-from ..shoulder2d.algebraic import check_angles
 from ..stability.frame import FrameProblem, frame_columns, solve_frame
 
 GLENOID_2D = np.array([[0.0, 1.0], [1.0, 0.0]])      # rows: superior axis, outward normal
@@ -46,7 +47,7 @@ def problems_2d(params: ShoulderParameters, alpha_deg, fmax) -> tuple[list[Frame
 
 
 def recruit_2d(params: ShoulderParameters, alpha_deg, stability: Stability, strength=None, path="auto"):
-    """(table, frames): SPEC section 6 columns plus the recruitment outputs, per angle."""
+    """(table, frames): result-table columns plus the recruitment outputs, per angle."""
     fmax = fmax_2d(strength)
     probs, gh_deg, st_deg = problems_2d(params, alpha_deg, fmax)
     frames, prev = [], None

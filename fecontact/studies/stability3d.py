@@ -7,12 +7,12 @@ import time
 
 import numpy as np
 
-from ..shoulder3d.recruitment import arm_state
-from ..stability.frame import FrameProblem, frame_columns, solve_frame
+from ..shoulder3d.motion_run import motion_columns
 from ..shoulder3d.movements import Motion
 from ..shoulder3d.parameters import Shoulder3DParameters
+from ..shoulder3d.recruitment import arm_state
 from ..stability.formulations import Stability
-from ..shoulder3d.motion_run import motion_columns
+from ..stability.frame import FrameProblem, frame_columns, solve_frame
 
 
 def frame_problems(p: Shoulder3DParameters, motion: Motion):

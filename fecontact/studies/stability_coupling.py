@@ -1,7 +1,7 @@
 """2D stability formulations tested against deformable contact: each formulation's 2D
 recruitment (rigid head, on the algebraic model's geometry) is turned into angle-dependent
 muscle ratios r_K(alpha) = F_K / F_MD, which drive the articular-contact finite-element
-model (S3); the FE contact angle and head translation are compared with the rigid
+model; the FE contact angle and head translation are compared with the rigid
 recruitment's contact angle (and its zero translation).
 
 Ratios are interpolated linearly in alpha between the recruitment angles. They are only
@@ -15,12 +15,12 @@ import time
 
 import numpy as np
 
-from ..result import StudyResult
-from .stability2d import fmax_2d, recruit_2d
 from ..core.muscles import MUSCLES
+from ..result import StudyResult
 from ..shoulder2d.parameters import ShoulderParameters
 from ..stability.formulations import Stability
 from .ac_studies import ac_sweep
+from .stability2d import fmax_2d, recruit_2d
 
 MIN_MD_FRACTION = 0.02
 
@@ -74,7 +74,8 @@ def coupling_study(names, angles, params=None, fe=None) -> StudyResult:
                "max_abs_contact_angle_difference_deg": float(np.max(np.abs(d_beta))) if ok.any() else np.nan,
                "mean_contact_angle_difference_deg": float(np.mean(d_beta)) if ok.any() else np.nan,
                "max_abs_translation_mm": float(np.nanmax(np.abs(table["translation_mm"][ok]))) if ok.any() else np.nan,
-               "max_F_GH_difference_pct": float(np.max(np.abs(table["F_GH_N"][ok] / rigid["F_GH_N"][idx][ok] - 1)) * 100)
+               "max_F_GH_difference_pct":
+               float(np.max(np.abs(table["F_GH_N"][ok] / rigid["F_GH_N"][idx][ok] - 1)) * 100)
                if ok.any() else np.nan, "wall_s": info["wall_s"]}
         rows.append(row)
         curves[name] = (rigid, table, idx)
@@ -87,7 +88,8 @@ def coupling_study(names, angles, params=None, fe=None) -> StudyResult:
             long[key].extend(values)
         lines.append(f"{name:11s} {row['converged']}/{row['angles']} angles, contact angle FE - rigid up to "
                      f"{row['max_abs_contact_angle_difference_deg']:.2f} deg, |translation| up to "
-                     f"{row['max_abs_translation_mm']:.2f} mm" + ("" if info["success"] else f" ({info['message'][:100]})"))
+                     f"{row['max_abs_translation_mm']:.2f} mm"
+                     + ("" if info["success"] else f" ({info['message'][:100]})"))
     summary = {k: [r[k] for r in rows] for k in rows[0] if k != "name"}
     return StudyResult(ok_all, "solved" if ok_all else "some angles unsolved", 0, {"solve": time.perf_counter() - t0},
                        "coupling", long, {"rows": rows, "summary": summary, "curves": curves}, lines=lines)

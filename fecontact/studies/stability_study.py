@@ -2,7 +2,7 @@
 raises, compared with the in vivo force (magnitude RMSE and extreme errors in %BW, as seed
 002 Fig. 3d; direction on the glenoid plane, Fig. 4), and the sensitivity runs (penalty
 weight u = 1, 3, 10 for the planar and curve penalties; perimeter scale 0.5, 1, 2 for the
-polynomial, as seed 002 Fig. 6 and Fig. 10)."""
+polynomial, as Hasan et al. 2025 Fig. 6 and Fig. 10)."""
 
 from __future__ import annotations
 
@@ -11,8 +11,15 @@ import time
 import numpy as np
 
 from ..result import StudyResult
-from ..shoulder3d.orthoload import (BODY_WEIGHT_N, DUMBBELL_KG, LOWPASS_HZ, TASKS, measured,
-                                     subject_parameters, task_motion)
+from ..shoulder3d.orthoload import (
+    BODY_WEIGHT_N,
+    DUMBBELL_KG,
+    LOWPASS_HZ,
+    TASKS,
+    measured,
+    subject_parameters,
+    task_motion,
+)
 from ..stability.formulations import FORMULATIONS, Stability, perimeter_limit
 from .stability3d import run_stability_3d
 
@@ -21,7 +28,8 @@ SENSITIVITY = [("planar", "u", 1.0), ("planar", "u", 10.0), ("curve", "u", 1.0),
 SUMMARY_COLUMNS = ["task", "formulation", "u", "scale", "frames", "solved", "rmse_BW_pct", "max_over_BW_pct",
                    "max_under_BW_pct", "peak_BW_pct", "measured_peak_BW_pct", "mean_si", "mean_ap",
                    "measured_mean_si", "measured_mean_ap", "direction_rmse", "inside_circle", "inside_ellipse",
-                   "inside_polynomial", "on_perimeter", "median_r_sc", "distracted", "rotator_cuff_share", "max_reserve_Nm",
+                   "inside_polynomial", "on_perimeter", "median_r_sc", "distracted", "rotator_cuff_share",
+                   "max_reserve_Nm",
                    "ms_per_frame", "task_s"]
 
 
@@ -69,7 +77,7 @@ def run_study(tasks=tuple(TASKS), sensitivity: bool = True, on_run=None, every: 
     ``parts``: ``rows`` (the same as dicts), ``tables`` ({task: {label: per-frame table}})
     and ``measured`` ({task: Measured}). ``every``: use every n-th
     kinematic frame (quick looks; the published comparison uses every frame); ``params``:
-    the subject's 3D parameters (default: seed 000 scaled to S8R)."""
+    the subject's 3D parameters (default: Terrier et al. 2010 scaled to S8R)."""
     p = params or subject_parameters()
     t_start = time.perf_counter()
     rows, tables, meas_all = [], {}, {}

@@ -11,13 +11,13 @@ import time
 import numpy as np
 
 from .._version import __version__
+from ..core.joint_force import columns_for
 from ..errors import InputError
-from ..shoulder2d.fe_parameters import FEParameters
 from ..result import StudyResult
 from ..shoulder2d.algebraic import ANGLE_RANGE_DEG, solve_algebraic
+from ..shoulder2d.fe_parameters import FEParameters
 from ..shoulder2d.muscle_lines import wrap_switch_angle
 from ..shoulder2d.parameters import ShoulderParameters, parameters_to_mapping
-from ..core.joint_force import columns_for
 
 MODELS = ("algebraic", "bs", "ac")
 SWEEP_FILES = ("sweep.csv", "sweep.json", "summary.txt", "forces.png", "contact_angle.png", "translation.png",

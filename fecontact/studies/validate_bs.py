@@ -9,11 +9,11 @@ import time
 
 import numpy as np
 
-from ..shoulder2d.fe_parameters import FEParameters
-from ..shoulder2d.algebraic import solve_algebraic
-from ..shoulder2d.fe_model import ShoulderFE
 from ..core.muscles import MUSCLES
 from ..result import StudyResult
+from ..shoulder2d.algebraic import solve_algebraic
+from ..shoulder2d.fe_model import ShoulderFE
+from ..shoulder2d.fe_parameters import FEParameters
 from ..shoulder2d.parameters import ShoulderParameters
 
 COMPARED = [f"F_{m}_N" for m in MUSCLES] + ["F_GH_N"]

@@ -10,19 +10,21 @@ import numpy as np
 from scipy.optimize import brentq
 from skfem import ElementQuad2, MeshQuad
 
+from ..core.geometry import cross
 from ..fe.assembly import DofMap, System
 from ..fe.contact import CircleContact
 from ..fe.continuum import HyperelasticContinuum
 from ..fe.fdcheck import jacobian_error
 from ..fe.loads import GroundSpring, PointLoad
 from ..fe.loads_dof import NodalForces
+from ..fe.materials import NeoHookean
 from ..fe.points import PointSet
 from ..fe.solver import MarchOptions, NewtonOptions, march, newton
 from ..fe.truss import Truss
-from ..core.geometry import cross
-from ..fe.materials import NeoHookean
 from ..shoulder2d.mesh import cartilage_mesh, node_set, tributary_lengths
 
+CARTILAGE_LIKE = NeoHookean()
+"""The default material of the cases (frozen, so a safe default argument)."""
 
 def record(case, quantity, value, reference, tolerance, absolute=False):
     value, reference = float(value), float(reference)
@@ -47,7 +49,7 @@ def _continuum_system(mesh, material, thickness=1.0, extra=(), element=None, **k
 
 
 # -- case 1: homogeneous deformations ------------------------------------------------------
-def case_homogeneous(material=NeoHookean()):
+def case_homogeneous(material=CARTILAGE_LIKE):
     out = []
     mesh = _patch()
     boundary = mesh.boundary_nodes()
@@ -89,7 +91,8 @@ def case_homogeneous(material=NeoHookean()):
     out.append(record("1 homogeneous", "uniaxial 1.3: sigma_xx (MPa)", s["sigma_xx"].mean(), ref[0, 0], 1e-8))
     out.append(record("1 homogeneous", "uniaxial 1.3: lateral stretch", s["J"].mean() / lam, l2, 1e-8))
     spread = max(np.ptp(s["sigma_xx"]), np.abs(s["sigma_yy"]).max()) / abs(ref[0, 0])
-    out.append(record("1 homogeneous", "uniaxial 1.3: inhomogeneity and sigma_yy / sigma_xx", spread, 0.0, 1e-8, absolute=True))
+    out.append(record("1 homogeneous", "uniaxial 1.3: inhomogeneity and sigma_yy / sigma_xx", spread, 0.0, 1e-8,
+                      absolute=True))
     return out
 
 
@@ -100,7 +103,7 @@ def _set(u, dofs, value):
 
 
 # -- case 2: patch test and Jacobians -------------------------------------------------------
-def case_patch_and_jacobians(material=NeoHookean()):
+def case_patch_and_jacobians(material=CARTILAGE_LIKE):
     out = []
     mesh = _patch(n=4, distort=0.1)
     boundary = mesh.boundary_nodes()
@@ -160,7 +163,7 @@ def cook_tip(n: int, element=None, mean_dilatation=True, load=32.0, poisson=0.49
     """Vertical tip displacement (mm) of Cook's membrane: plane strain neo-Hookean,
     mu = 80.194 MPa, left edge clamped, total vertical shear load ``load`` (N, thickness 1)
     spread uniformly over the right edge."""
-    from skfem import FacetBasis, ElementVector, LinearForm
+    from skfem import ElementVector, FacetBasis, LinearForm
 
     mesh = cook_mesh(n)
     mat = NeoHookean.from_poisson(80.194 / 2.0, poisson)
@@ -289,13 +292,15 @@ def case_hertz(a_target=1.0, fine=0.04):
     out.append(record("4 Hertz", "peak pressure (MPa)", p0_fit, p0_ref, 0.03))
     total = -ind.contact.forces(st)[:, 1].sum()
     out.append(record("4 Hertz", "total contact force (N)", total, P * t, 1e-8))
-    out.append(record("4 Hertz", "largest penetration (mm)", max(0.0, -ind.contact.gaps(st).min()), 0.0, 1e-8, absolute=True))
-    out.append(record("4 Hertz", "most tensile multiplier (N)", max(0.0, -u[ind.contact.mult].min()), 0.0, 1e-10, absolute=True))
+    out.append(record("4 Hertz", "largest penetration (mm)", max(0.0, -ind.contact.gaps(st).min()), 0.0, 1e-8,
+                      absolute=True))
+    out.append(record("4 Hertz", "most tensile multiplier (N)", max(0.0, -u[ind.contact.mult].min()), 0.0, 1e-10,
+                      absolute=True))
     return out
 
 
 # -- cases 5 and 7: the head pressed into the cartilage layer ---------------------------------
-def cartilage_indentation(size, force, thickness=25.0, material=NeoHookean()):
+def cartilage_indentation(size, force, thickness=25.0, material=CARTILAGE_LIKE):
     mesh = cartilage_mesh(size)
     surface = node_set(mesh, "articular")
     bone = node_set(mesh, "bone")
@@ -335,13 +340,15 @@ def case_cartilage(sizes=(0.7, 0.35, 0.175), forces=(50.0, 1000.0)):
         d, pk = np.array(vals).T
         for name, q in (("indentation (mm)", d), ("peak pressure (MPa)", pk)):
             order = np.log(abs(q[0] - q[1]) / abs(q[1] - q[2])) / np.log(2.0)
-            out.append(record("5 head on cartilage", f"{f:g} N: {name} on 0.175 mm mesh", q[2], q[2] + (q[2] - q[1]) / (2**order - 1) if order > 0 else q[2], 0.05))
+            extrapolated = q[2] + (q[2] - q[1]) / (2**order - 1) if order > 0 else q[2]
+            out.append(record("5 head on cartilage", f"{f:g} N: {name} on 0.175 mm mesh", q[2], extrapolated, 0.05))
             out.append(record("5 head on cartilage", f"{f:g} N: observed order of {name}", order, 1.0, np.inf))
     # case 7: the last Newton solve (1000 N, 0.7 mm): quadratic once the active set settles
     r = np.array([v for v in hist if v > 0])
     tail = r[-3:]
     rate = np.log(tail[-1] / tail[-2]) / np.log(tail[-2] / tail[-3]) if len(tail) == 3 else 0.0
-    out.append(record("7 Newton convergence", "rate of the last iterations (2 = quadratic)", rate, 2.0, 0.5, absolute=True))
+    out.append(record("7 Newton convergence", "rate of the last iterations (2 = quadratic)", rate, 2.0, 0.5,
+                      absolute=True))
     return out
 
 
@@ -368,7 +375,8 @@ def pulley(n_arc: int, tension=100.0, radius=20.0, wrap_deg=120.0):
     free = dm.add("nodes", 2 * (len(nodes) - 1))
     lam = dm.add("lambda", len(nodes) - 1)
     ps = PointSet()
-    pts = [ps.add_fixed(nodes[0])] + [ps.add_node(nodes[k], free[2 * k - 2], free[2 * k - 1]) for k in range(1, len(nodes))]
+    pts = [ps.add_fixed(nodes[0])] + [ps.add_node(nodes[k], free[2 * k - 2], free[2 * k - 1])
+                                      for k in range(1, len(nodes))]
     centre = ps.add_fixed((0.0, 0.0))
     rest = np.linalg.norm(np.diff(nodes, axis=0), axis=1)
     truss = Truss(pts[:-1], pts[1:], rest, 1e6)
@@ -432,7 +440,7 @@ CASES = {
 
 def run_all(echo=None) -> list[dict]:
     records = []
-    for key, fn in CASES.items():
+    for _key, fn in CASES.items():
         recs = fn()
         records += recs
         if echo:
