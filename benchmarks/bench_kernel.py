@@ -10,14 +10,13 @@ import time
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from fecontact.fe.solver import NewtonOptions, march
+from fecontact.fe.solver import LoadPath, NewtonOptions, march
 from fecontact.studies.verification import cartilage_indentation, touching_start
 
 rows = []
 for h in (0.7, 0.35, 0.175, 0.0875):
     ind = cartilage_indentation(h, 1000.0)
-    res = march(ind.system, np.geomspace(0.0125, 1.0, 6), touching_start(ind), lambda s: s, lambda u, s: u,
-                NewtonOptions(atol=1e-6))
+    res = march(ind.system, LoadPath(np.geomspace(0.0125, 1.0, 6)), touching_start(ind), NewtonOptions(atol=1e-6))
     u = res.steps[-1].x
     S = ind.system
     f = S.free

@@ -1,8 +1,11 @@
-"""Small vectorised helpers shared by the point components."""
+"""Small vectorised helpers shared by the point components, and the one helper of every
+two-point element (truss, connector, the ratio element's pairs and captor)."""
 
 from __future__ import annotations
 
 import numpy as np
+
+from .contribution import PointTerms
 
 EYE = np.eye(2)
 
@@ -24,3 +27,18 @@ def pair_blocks(a, b, block):
 def transverse(e, tension, length):
     """Geometric stiffness of a line under tension: N/L (I - e e^T), per element."""
     return (tension / length)[:, None, None] * (EYE - np.einsum("mi,mj->mij", e, e))
+
+
+def line_terms(a, b, tension, axial_stiffness, x) -> tuple[PointTerms, np.ndarray, np.ndarray]:
+    """Terms of straight two-point elements a -> b pulling their ends together with
+    ``tension`` N (per element): residual -N e at a, +N e at b, tangent blocks
+    k e e^T + N/L (I - e e^T) with k = ``axial_stiffness`` dN/dL (0 for a prescribed N).
+    Returns (terms, unit vectors e, lengths L) for elements that add more terms."""
+    _, length, e = chord(x, a, b)
+    tension = np.broadcast_to(np.asarray(tension, dtype=float), length.shape)
+    k = np.broadcast_to(np.asarray(axial_stiffness, dtype=float), length.shape)
+    block = k[:, None, None] * np.einsum("mi,mj->mij", e, e) + transverse(e, tension, length)
+    f = tension[:, None] * e
+    pi, pj, pp = pair_blocks(a, b, block)
+    terms = PointTerms(force_pts=np.concatenate([a, b]), force=np.concatenate([-f, f]), pp_i=pi, pp_j=pj, pp=pp)
+    return terms, e, length

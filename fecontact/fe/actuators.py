@@ -10,34 +10,61 @@ connector, with its tension as the multiplier."""
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
-from ._blocks import chord, pair_blocks, transverse
-from .contribution import DofTerms, PointTerms
+from ._blocks import chord, line_terms
+from .contribution import DofTerms, PointTerms, State
 
 
 class TensionConnector:
+    """A connector from point ``a`` to point ``b`` whose tension is the unknown
+    ``u[tension_dof]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fecontact.fe.points import PointSet
+    >>> from fecontact.fe.contribution import State
+    >>> ps = PointSet(); a = ps.add_fixed((0.0, 0.0)); b = ps.add_fixed((0.0, 2.0)); _ = ps.freeze()
+    >>> t = TensionConnector(a, b, tension_dof=0).terms(State(np.array([5.0]), ps.positions(np.zeros(1)), None))
+    >>> t.force.tolist()          # -T e at a, +T e at b
+    [[-0.0, -5.0], [0.0, 5.0]]
+    >>> t.ps.tolist()             # dR/dT
+    [[-0.0, -1.0], [0.0, 1.0]]
+    """
+
     def __init__(self, a: int, b: int, tension_dof: int):
         self.a, self.b, self.dof = np.array([a]), np.array([b]), int(tension_dof)
 
     def length(self, x) -> float:
         return float(chord(x, self.a, self.b)[1][0])
 
-    def terms(self, st) -> PointTerms:
-        _, length, e = chord(st.x, self.a, self.b)
-        t = np.array([st.u[self.dof]])
-        pi, pj, pp = pair_blocks(self.a, self.b, transverse(e, t, length))
-        return PointTerms(force_pts=np.concatenate([self.a, self.b]), force=np.concatenate([-t * e, t * e]),
-                          pp_i=pi, pp_j=pj, pp=pp,
-                          ps_i=np.concatenate([self.a, self.b]), ps_s=np.array([self.dof, self.dof]),
-                          ps=np.concatenate([-e, e]))
+    def terms(self, st: State) -> PointTerms:
+        line, e, _ = line_terms(self.a, self.b, st.u[self.dof], 0.0, st.x)
+        line.ps_i = np.concatenate([self.a, self.b])
+        line.ps_s = np.array([self.dof, self.dof])
+        line.ps = np.concatenate([-e, e])
+        return line
 
 
 class PrescribedAngle:
-    def __init__(self, row_dof: int, theta_dof: int, target: Callable[[object], float]):
+    """The equation theta - target(step) = 0 on the row ``row_dof`` (the connector's
+    tension row), which prescribes the rigid-body angle ``u[theta_dof]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fecontact.fe.contribution import State
+    >>> eq = PrescribedAngle(row_dof=1, theta_dof=0, target=lambda step: 0.5)
+    >>> float(eq.terms(State(np.array([0.2, 0.0]), np.zeros((0, 2)), None)).res[0])
+    -0.3
+    """
+
+    def __init__(self, row_dof: int, theta_dof: int, target: Callable[[Any], float]):
         self.row, self.theta, self.target = int(row_dof), int(theta_dof), target
 
-    def terms(self, st) -> DofTerms:
+    def terms(self, st: State) -> DofTerms:
         return DofTerms(res_dofs=np.array([self.row]), res=np.array([st.u[self.theta] - self.target(st.step)]),
                         rows=np.array([self.row]), cols=np.array([self.theta]), vals=np.array([1.0]))

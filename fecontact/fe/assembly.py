@@ -8,13 +8,10 @@ the same (components emit a fixed structure, e.g. contact rows in both states).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any
-
 import numpy as np
 import scipy.sparse as sp
 
-from .contribution import DofTerms, PointTerms, pull_back
+from .contribution import Component, DofTerms, OwnsUnknowns, PointTerms, State, pull_back
 from .points import PointSet
 
 
@@ -33,6 +30,13 @@ class DofMap:
         self.size += size
         return idx
 
+    def claim(self, name: str, owner: OwnsUnknowns) -> np.ndarray:
+        """A block of ``owner.size`` unknowns for a component that owns them; the component
+        is told where its block starts."""
+        idx = self.add(name, owner.size)
+        owner.place(int(idx[0]) if len(idx) else self.size)
+        return idx
+
     def __getitem__(self, name: str) -> np.ndarray:
         return self.blocks[name]
 
@@ -42,15 +46,6 @@ class DofMap:
             if len(idx) and idx[0] <= dof <= idx[-1]:
                 return f"{name}[{dof - idx[0]}]"
         return f"dof {dof}"
-
-
-@dataclass
-class State:
-    """What a component sees: the unknowns, the point positions and the load step."""
-
-    u: np.ndarray
-    x: np.ndarray
-    step: Any
 
 
 class TripletAssembler:
@@ -80,7 +75,7 @@ class System:
     convergence test (e.g. 1/length for moment rows).
     """
 
-    def __init__(self, dofmap: DofMap, points: PointSet, components, fixed=(), weights=None):
+    def __init__(self, dofmap: DofMap, points: PointSet, components: list[Component], fixed=(), weights=None):
         self.dofmap = dofmap
         self.points = points.freeze() if points.X0 is None else points
         self.components = list(components)

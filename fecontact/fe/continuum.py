@@ -28,7 +28,6 @@ class HyperelasticContinuum:
         self.mesh, self.material, self.thickness = mesh, material, float(thickness)
         elem = ElementVector(element or ElementQuad1())
         self.basis = Basis(mesh, elem, intorder=intorder) if intorder else Basis(mesh, elem)
-        self.offset = int(offset)
         self.mean_dilatation = mean_dilatation
         b = self.basis
         nloc = len(b.basis)
@@ -36,7 +35,14 @@ class HyperelasticContinuum:
         self.G = np.array([b.basis[i][0].grad for i in range(nloc)])
         self.dx = b.dx * self.thickness                         # (ne, nq), fixed
         self.volume = self.dx.sum(axis=1)
-        self.edofs = b.element_dofs.T + self.offset              # (ne, nloc) global
+        self.place(offset)
+
+    def place(self, first: int) -> None:
+        """Put this continuum's unknowns at global index ``first`` onwards (see
+        ``DofMap.claim``); the element DOFs and the triplet pattern follow."""
+        self.offset = int(first)
+        nloc = len(self.basis.basis)
+        self.edofs = self.basis.element_dofs.T + self.offset     # (ne, nloc) global
         self.rows = np.repeat(self.edofs, nloc, axis=1).ravel()
         self.cols = np.tile(self.edofs, (1, nloc)).ravel()
         self.res_dofs = self.edofs.ravel()

@@ -10,7 +10,8 @@ external forces (R = dPi/du for a potential), Jacobian K = dR/du.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -20,6 +21,16 @@ _F = np.zeros(0)
 
 def _ints(a):
     return np.asarray(a, dtype=np.int64).ravel()
+
+
+@dataclass
+class State:
+    """What a component sees: the unknowns ``u``, the point positions ``x`` (n, 2) and the
+    load step (whatever object the model's load path builds)."""
+
+    u: np.ndarray
+    x: np.ndarray
+    step: Any
 
 
 @dataclass
@@ -47,6 +58,12 @@ class PointTerms:
     ss_s: np.ndarray = field(default_factory=lambda: _I)
     ss_t: np.ndarray = field(default_factory=lambda: _I)
     ss: np.ndarray = field(default_factory=lambda: _F)
+
+
+    @classmethod
+    def merge(cls, *parts: PointTerms) -> PointTerms:
+        """One set of terms from several (their entries side by side)."""
+        return cls(**{f.name: np.concatenate([getattr(t, f.name) for t in parts]) for f in fields(cls)})
 
 
 @dataclass
@@ -96,3 +113,23 @@ def pull_back(t: PointTerms, dofs, jac, curv) -> DofTerms:
     keep_r = rd >= 0
     keep = (r >= 0) & (c >= 0)
     return DofTerms(rd[keep_r], rv[keep_r], r[keep], c[keep], v[keep])
+
+
+@runtime_checkable
+class Component(Protocol):
+    """The contract of everything the assembly sums: given the state, its share of the
+    residual R (internal minus external forces) and of the Jacobian dR/du, as point terms
+    (pulled back to the unknowns by the assembly) or as DOF triplets."""
+
+    def terms(self, st: State) -> PointTerms | DofTerms: ...
+
+
+@runtime_checkable
+class OwnsUnknowns(Protocol):
+    """A component that owns a block of unknowns (a continuum's displacements): it says how
+    many it needs, and ``DofMap.claim`` tells it where they start."""
+
+    @property
+    def size(self) -> int: ...
+
+    def place(self, first: int) -> None: ...

@@ -11,18 +11,49 @@ dN_K/dx = r_K k_c (+-e_c). Ratios are constants or functions of the load step.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
-from ._blocks import chord, pair_blocks, transverse
-from .contribution import PointTerms
+from ._blocks import chord, line_terms
+from .contribution import PointTerms, State
 
 
 class RatioElement:
+    """The captor pair and the pairs that follow it.
+
+    Parameters
+    ----------
+    captor : (int, int)
+        Point ids of the captor spring (nodes 1 and 2).
+    pairs : sequence of (int, int)
+        (insertion side, origin side) point ids of every other muscle.
+    captor_stiffness : float
+        k_c (N/mm).
+    captor_rest_length : float
+        L_c0 (mm).
+    ratios : array_like or callable
+        r_K per pair, or a callable of the load step giving them.
+
+    Examples
+    --------
+    A captor stretched by 0.01 mm at k_c = 1e4 N/mm carries 100 N; a pair with r = 0.5
+    then pulls with 50 N:
+
+    >>> import numpy as np
+    >>> from fecontact.fe.points import PointSet
+    >>> from fecontact.fe.contribution import State
+    >>> ps = PointSet()
+    >>> c1, c2 = ps.add_fixed((0.0, 0.0)), ps.add_fixed((1.01, 0.0))
+    >>> i, j = ps.add_fixed((0.0, 1.0)), ps.add_fixed((0.0, 3.0)); _ = ps.freeze()
+    >>> uel = RatioElement((c1, c2), [(i, j)], 1e4, 1.0, [0.5])
+    >>> st = State(np.zeros(0), ps.positions(np.zeros(0)), None)
+    >>> round(uel.captor_force(st.x), 6), np.round(uel.pair_forces(st), 6).tolist()
+    (100.0, [50.0])
+    """
+
     def __init__(self, captor, pairs, captor_stiffness: float, captor_rest_length: float,
-                 ratios: Callable[[object], np.ndarray] | np.ndarray):
-        """captor = (p1, p2) point ids; pairs = [(i, j), ...] (insertion side, origin side);
-        captor_stiffness k_c (N/mm); ratios r_K per pair (array, or callable of the step)."""
+                 ratios: Callable[[Any], np.ndarray] | np.ndarray):
         self.c1, self.c2 = np.array([captor[0]]), np.array([captor[1]])
         pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
         self.i, self.j = pairs[:, 0], pairs[:, 1]
@@ -36,29 +67,18 @@ class RatioElement:
     def captor_force(self, x) -> float:
         return float(self.kc * (chord(x, self.c1, self.c2)[1][0] - self.lc0))
 
-    def pair_forces(self, st) -> np.ndarray:
+    def pair_forces(self, st: State) -> np.ndarray:
         return self.ratios(st.step) * self.captor_force(st.x)
 
-    def terms(self, st) -> PointTerms:
-        x = st.x
-        _, lc, ec = chord(x, self.c1, self.c2)
-        f_md = self.kc * (lc[0] - self.lc0)
+    def terms(self, st: State) -> PointTerms:
+        f_md = self.captor_force(st.x)
         r = self.ratios(st.step)
-        _, lk, ek = chord(x, self.i, self.j)
-        nk = r * f_md
-        m = len(self.i)
-        # captor spring (pair 0): its own axial + geometric stiffness
-        cap_block = self.kc * np.einsum("mi,mj->mij", ec, ec) + transverse(ec, lc * 0 + f_md, lc)
-        ci, cj, cpp = pair_blocks(self.c1, self.c2, cap_block)
-        # other pairs: geometric stiffness at fixed N_K
-        pi, pj, ppp = pair_blocks(self.i, self.j, transverse(ek, nk, lk))
+        captor, ec, _ = line_terms(self.c1, self.c2, f_md, self.kc, st.x)     # its own spring
+        pairs, ek, _ = line_terms(self.i, self.j, r * f_md, 0.0, st.x)        # N_K at fixed F_MD
         # dependence of N_K on the captor nodes: d(+N_K e_K)/dx_c2 = r_K k_c e_K e_c^T
         dn = r[:, None, None] * self.kc * np.einsum("mi,j->mij", ek, ec[0])
+        m = len(self.i)
         c1s, c2s = np.full(m, self.c1[0]), np.full(m, self.c2[0])
-        return PointTerms(
-            force_pts=np.concatenate([self.c1, self.c2, self.i, self.j]),
-            force=np.concatenate([-f_md * ec, f_md * ec, -nk[:, None] * ek, nk[:, None] * ek]),
-            pp_i=np.concatenate([ci, pi, self.i, self.i, self.j, self.j]),
-            pp_j=np.concatenate([cj, pj, c2s, c1s, c2s, c1s]),
-            pp=np.concatenate([cpp, ppp, -dn, dn, dn, -dn]),
-        )
+        coupling = PointTerms(pp_i=np.concatenate([self.i, self.i, self.j, self.j]),
+                              pp_j=np.concatenate([c2s, c1s, c2s, c1s]), pp=np.concatenate([-dn, dn, dn, -dn]))
+        return PointTerms.merge(captor, pairs, coupling)

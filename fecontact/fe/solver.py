@@ -10,7 +10,8 @@ failure stops with a message saying where and why, keeping every converged targe
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import functools
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -145,72 +146,74 @@ def _march_result(steps, success: bool, message: str, failed_at=None, failure=No
                        failed_at=failed_at, failure=failure, wasted_iterations=wasted)
 
 
-def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Callable,
-          newton_options: NewtonOptions | None = None, options: MarchOptions | None = None,
-          on_step: Callable[[StepRecord], None] | None = None, start: float | None = None,
-          check: Callable[[np.ndarray, float], str | None] | None = None,
-          fallback: Callable[[float, np.ndarray], Any] | None = None) -> MarchResult:
-    """Walk the load parameter through ``targets``, starting from the state
-    ``u0`` at load ``start`` (default: the first target, solved first).
+def _identity(t: float) -> float:
+    return t
 
-    ``make_step(t)`` builds the step object components read; ``prescribe(u, t)`` returns u
-    with the Dirichlet values of load t; ``check(u, t)`` may return a reason why a
-    converged state is not acceptable (e.g. the head left the socket), which ends the march.
-    ``fallback(t, u_guess)`` may give a modified step object (e.g. with stabilisation
-    anchored at the predicted state) to try once before the increment is cut back.
+
+def _keep(u: np.ndarray, t: float) -> np.ndarray:
+    return u
+
+
+@dataclass
+class LoadPath:
+    """The path of a load parameter t and what a model needs along it.
+
+    Attributes
+    ----------
+    targets : sequence of float
+        The values of t to reach, in order (outputs are recorded at each).
+    step : callable
+        ``step(t)``: the step object the components read (default: t itself).
+    prescribe : callable
+        ``prescribe(u, t)``: u with the Dirichlet values of load t (default: u unchanged).
+    check : callable or None
+        ``check(u, t)``: why a converged state is not acceptable (e.g. the head left the
+        socket), which ends the march; None where it is.
+    stabilized : callable or None
+        ``stabilized(t, u_anchor)``: a step object with stabilisation anchored at
+        ``u_anchor`` to retry a failed increment with, or None where no retry applies.
+    start : float or None
+        The load of the initial state (default: the first target, solved first).
     """
+
+    targets: Sequence[float]
+    step: Callable[[float], Any] = _identity
+    prescribe: Callable[[np.ndarray, float], np.ndarray] = _keep
+    check: Callable[[np.ndarray, float], str | None] | None = None
+    stabilized: Callable[[float, np.ndarray], Any] | None = None
+    start: float | None = None
+
+
+def march(system, path: LoadPath, u0, newton_options: NewtonOptions | None = None,
+          options: MarchOptions | None = None,
+          on_step: Callable[[StepRecord], None] | None = None) -> MarchResult:
+    """Walk the load parameter through ``path.targets`` from the state ``u0`` at
+    ``path.start``: predict, solve, cut the increment back on failure and grow it after
+    easy steps; ``on_step`` sees each converged target. On final failure it says where and
+    why, keeping every converged target."""
     opt = options or MarchOptions()
-    targets = [float(t) for t in targets]
+    targets = [float(t) for t in path.targets]
     steps: list[StepRecord] = []
-    t_prev = targets[0] if start is None else float(start)
+    t_prev = targets[0] if path.start is None else float(path.start)
     u_prev = np.array(u0, dtype=float)
-    history = []                           # (t, u) of the last converged states for prediction
+    history: list = []                     # (t, u) of the last converged states for prediction
     for target in targets:
         t_cur, u_cur = t_prev, u_prev
         gap = target - t_cur
-        frac = opt.initial
-        nit, nsub, res_hist = 0, 0, []
+        frac, nit, nsub, res_hist = opt.initial, 0, 0, []
         while True:
-            if gap == 0.0:
-                t_try = target
-            else:
-                remaining = target - t_cur
-                limit = opt.first_increment if len(history) < 2 else opt.max_gap
-                t_try = t_cur + np.sign(gap) * min(abs(remaining), frac * abs(gap), limit)
-                if abs(target - t_try) <= 1e-12 * max(1.0, abs(target)):
-                    t_try = target
-            step = make_step(t_try)
-            if fallback is not None and not history and fallback(t_try, u_cur) is not None:
-                # the start state is stress-free: stabilise the first increment, then polish
-                res, step, n = _solve_with_fallback(system, prescribe(u_cur.copy(), t_try), step,
-                                                    lambda u: fallback(t_try, u), newton_options)
-                nit += n
-                res_hist.extend(res.residuals)
-            else:
-                guess = prescribe(_predict(history, t_try, u_cur), t_try)
-                res = newton(system, guess, step, newton_options)
-                nit += res.nit
-                res_hist.extend(res.residuals)
-                if not res.success and len(history) >= 2:      # retry without extrapolation
-                    res = newton(system, prescribe(u_cur.copy(), t_try), step, newton_options)
-                    nit += res.nit
-                    res_hist.extend(res.residuals)
-                if not res.success and fallback is not None:
-                    failed = res
-                    res, step, n = _solve_with_fallback(system, guess, step,
-                                                        lambda u: fallback(t_try, u), newton_options)
-                    nit += n
-                    res_hist.extend(res.residuals)
-                    if not res.success and n == 0:
-                        res = failed                        # keep the real reason
+            t_try = _next_value(t_cur, target, gap, frac, len(history), opt)
+            res, step, n, hist = _solve_increment(system, path, t_try, u_cur, history, newton_options)
+            nit += n
+            res_hist.extend(hist)
             if not res.success:
                 frac *= 0.5
                 if gap == 0.0 or frac < opt.min_fraction:
                     return _march_result(steps, False, f"at {t_try:g}: {res.message} (increment cut "
-                                       f"back to {frac * 2 * abs(gap):.3g} without convergence)",
-                                       t_try, res, nit)
+                                         f"back to {frac * 2 * abs(gap):.3g} without convergence)",
+                                         t_try, res, nit)
                 continue
-            reason = check(res.x, t_try) if check else None
+            reason = path.check(res.x, t_try) if path.check else None
             if reason:
                 return _march_result(steps, False, f"at {t_try:g}: {reason}", t_try, res, nit)
             nsub += 1
@@ -226,6 +229,43 @@ def march(system, targets, u0, make_step: Callable[[float], Any], prescribe: Cal
             on_step(rec)
         t_prev, u_prev = t_cur, u_cur
     return _march_result(steps, True, "all targets converged")
+
+
+def _next_value(t_cur: float, target: float, gap: float, frac: float, converged: int, opt: MarchOptions) -> float:
+    """The next load to try: ``frac`` of the gap, within the increment limits."""
+    if gap == 0.0:
+        return target
+    limit = opt.first_increment if converged < 2 else opt.max_gap
+    t_try = t_cur + np.sign(gap) * min(abs(target - t_cur), frac * abs(gap), limit)
+    return target if abs(target - t_try) <= 1e-12 * max(1.0, abs(target)) else float(t_try)
+
+
+def _solve_increment(system, path: LoadPath, t_try: float, u_cur, history, options):
+    """Solve at load ``t_try``: from the extrapolated state, then from the last one, then
+    stabilised. Returns (result, step object of the result, iterations, residuals)."""
+    step = path.step(t_try)
+    stabilize = None
+    if path.stabilized is not None:
+        stabilize = functools.partial(path.stabilized, t_try)
+    if stabilize is not None and not history and stabilize(u_cur) is not None:
+        # the start state is stress-free: stabilise the first increment, then polish
+        res, step, n = _solve_with_fallback(system, path.prescribe(u_cur.copy(), t_try), step, stabilize, options)
+        return res, step, n, list(res.residuals)
+    guess = path.prescribe(_predict(history, t_try, u_cur), t_try)
+    res = newton(system, guess, step, options)
+    nit, hist = res.nit, list(res.residuals)
+    if not res.success and len(history) >= 2:      # retry without extrapolation
+        res = newton(system, path.prescribe(u_cur.copy(), t_try), step, options)
+        nit += res.nit
+        hist += res.residuals
+    if not res.success and stabilize is not None:
+        failed = res
+        res, step, n = _solve_with_fallback(system, guess, step, stabilize, options)
+        nit += n
+        hist += res.residuals
+        if not res.success and n == 0:
+            res = failed                            # keep the real reason
+    return res, step, nit, hist
 
 
 def _solve_with_fallback(system, guess, step, fallback, options, anchor_updates: int = 4):

@@ -34,9 +34,8 @@ class CartilageLayer:
         return cls(mesh, NeoHookean(fe.c10_MPa, fe.bulk_modulus_MPa), fe.thickness_mm, fe.head_radius_mm)
 
     def attach(self, dm, ps, head_centre: int, fe) -> CartilageLayer:
-        probe = HyperelasticContinuum(self.mesh, self.material, self.thickness_mm)
-        block = dm.add("cartilage", probe.size)
-        self.cont = HyperelasticContinuum(self.mesh, self.material, self.thickness_mm, offset=int(block[0]))
+        self.cont = HyperelasticContinuum(self.mesh, self.material, self.thickness_mm)
+        dm.claim("cartilage", self.cont)
         art = node_set(self.mesh, "articular")
         # articular nodes in angular order, superior rim first
         ang = np.arctan2(self.mesh.p[1, art], -self.mesh.p[0, art])

@@ -24,7 +24,7 @@ from ..fe.contact import CircleContact
 from ..fe.loads import AdaptiveStabilization, GroundSpring, PointLoad
 from ..fe.points import PointSet
 from ..fe.ratio_element import RatioElement
-from ..fe.solver import MarchOptions, NewtonOptions, StepRecord, march, newton
+from ..fe.solver import LoadPath, MarchOptions, NewtonOptions, StepRecord, march, newton
 from ..fe.truss import Truss
 from ..result import Result
 from .cable_paths import path_length, wrapped_path
@@ -281,9 +281,9 @@ class ShoulderFE:
             if on_step:
                 on_step(out)
 
-        res = march(system, alpha_deg, u0, self.step, lambda u, t: u, opts, march_opts,
-                    on_step=record, start=start, check=self.check if check else None,
-                    fallback=self.stabilized_step)
+        path = LoadPath(alpha_deg, step=self.step, check=self.check if check else None,
+                        stabilized=self.stabilized_step, start=start)
+        res = march(system, path, u0, opts, march_opts, on_step=record)
         return _fe_sweep(rows, res.success, res.message, res.failed_at, res.nit + res.wasted_iterations,
                        time.perf_counter() - t0, [r.x for r in res.steps])
 

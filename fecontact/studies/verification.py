@@ -19,7 +19,7 @@ from ..fe.loads import GroundSpring, PointLoad
 from ..fe.loads_dof import NodalForces
 from ..fe.materials import NeoHookean
 from ..fe.points import PointSet
-from ..fe.solver import MarchOptions, NewtonOptions, march, newton
+from ..fe.solver import LoadPath, MarchOptions, NewtonOptions, march, newton
 from ..fe.truss import Truss
 from ..shoulder2d.mesh import cartilage_mesh, node_set, tributary_lengths
 
@@ -43,8 +43,8 @@ def _patch(n=3, distort=0.08, seed=3):
 
 def _continuum_system(mesh, material, thickness=1.0, extra=(), element=None, **kw):
     dm = DofMap()
-    block = dm.add("u", HyperelasticContinuum(mesh, material, thickness, element=element, **kw).size)
-    cont = HyperelasticContinuum(mesh, material, thickness, offset=int(block[0]), element=element, **kw)
+    cont = HyperelasticContinuum(mesh, material, thickness, element=element, **kw)
+    dm.claim("u", cont)
     return dm, cont
 
 
@@ -85,8 +85,8 @@ def case_homogeneous(material=CARTILAGE_LIKE):
     u = np.zeros(dm.size)
     u[cont.node_dofs(right)[:, 0]] = lam - 1.0
     steps = np.linspace(0.1, 1.0, 10)
-    res = march(system, steps, u * 0, lambda t: t, lambda v, t: _set(v, cont.node_dofs(right)[:, 0], t * (lam - 1.0)),
-                NewtonOptions(atol=1e-11))
+    stretch = LoadPath(steps, prescribe=lambda v, t: _set(v, cont.node_dofs(right)[:, 0], t * (lam - 1.0)))
+    res = march(system, stretch, u * 0, NewtonOptions(atol=1e-11))
     s = cont.element_stresses(res.steps[-1].x)
     out.append(record("1 homogeneous", "uniaxial 1.3: sigma_xx (MPa)", s["sigma_xx"].mean(), ref[0, 0], 1e-8))
     out.append(record("1 homogeneous", "uniaxial 1.3: lateral stretch", s["J"].mean() / lam, l2, 1e-8))
@@ -120,8 +120,8 @@ def case_patch_and_jacobians(material=CARTILAGE_LIKE):
         u[bd[:, 0]], u[bd[:, 1]] = t * exact[0, boundary], t * exact[1, boundary]
         return u
 
-    steps = march(system, [0.25, 0.5, 0.75, 1.0], np.zeros(dm.size), lambda t: t, prescribe,
-                  NewtonOptions(atol=1e-11), start=0.0)
+    steps = march(system, LoadPath([0.25, 0.5, 0.75, 1.0], prescribe=prescribe, start=0.0), np.zeros(dm.size),
+                  NewtonOptions(atol=1e-11))
     res = steps.steps[-1]
     err = np.abs(res.x[d[interior]] - exact[:, interior].T).max()
     out.append(record("2 patch test", "interior displacement error (mm), affine field", err, 0.0, 1e-10, absolute=True))
@@ -180,8 +180,8 @@ def cook_tip(n: int, element=None, mean_dilatation=True, load=32.0, poisson=0.49
     f = shear.assemble(fb)
     fixed = cont.basis.get_dofs(lambda x: x[0] < 1e-9).all() + cont.offset
     system = System(dm, PointSet(), [cont, NodalForces(np.arange(cont.size) + cont.offset, f)], fixed=fixed)
-    res = march(system, np.linspace(0.25, 1.0, 4), np.zeros(dm.size), lambda t: t, lambda u, t: u,
-                NewtonOptions(atol=1e-9 * load), start=0.0)
+    res = march(system, LoadPath(np.linspace(0.25, 1.0, 4), start=0.0), np.zeros(dm.size),
+                NewtonOptions(atol=1e-9 * load))
     if not res.success:
         raise RuntimeError(res.message)
     tip_node = int(np.argmin(np.hypot(mesh.p[0] - 48.0, mesh.p[1] - 60.0)))
@@ -229,8 +229,8 @@ class Indentation:
 def _indentation(mesh, material, surface, fixed_nodes, centre, radius, load_vector, thickness,
                  direction_free, k=None):
     dm = DofMap()
-    block = dm.add("u", 2 * mesh.nvertices)
-    cont = HyperelasticContinuum(mesh, material, thickness, offset=int(block[0]))
+    cont = HyperelasticContinuum(mesh, material, thickness)
+    dm.claim("u", cont)
     body = dm.add("circle", 3)
     lam = dm.add("lambda", len(surface))
     ps = PointSet()
@@ -277,8 +277,7 @@ def case_hertz(a_target=1.0, fine=0.04):
     top = np.nonzero((np.abs(mesh.p[1]) < 1e-12) & (np.abs(mesh.p[0]) < 4 * a_target))[0]
     bottom = np.nonzero(mesh.p[1] < -30 + 1e-9)[0]
     ind = _indentation(mesh, mat, top, bottom, (0.0, R), R, (0.0, -P * t), t, (False, True))
-    res = march(ind.system, np.linspace(0.2, 1.0, 5), np.zeros(ind.system.n), lambda s: s, lambda u, s: u,
-                NewtonOptions(atol=1e-10 * P))
+    res = march(ind.system, LoadPath(np.linspace(0.2, 1.0, 5)), np.zeros(ind.system.n), NewtonOptions(atol=1e-10 * P))
     u = res.steps[-1].x
     st = ind.system.state(u, 1.0)
     x, p = nodal_pressures(ind, u)
@@ -325,8 +324,8 @@ def case_cartilage(sizes=(0.7, 0.35, 0.175), forces=(50.0, 1000.0)):
         for h in sizes:
             ind = cartilage_indentation(h, f)
             first = min(1.0, 12.5 / f)                  # the first load level is about 12.5 N
-            res = march(ind.system, np.geomspace(first, 1.0, 6) if first < 1 else [1.0], touching_start(ind),
-                        lambda s: s, lambda u, s: u, NewtonOptions(atol=1e-9 * f))
+            loads = LoadPath(np.geomspace(first, 1.0, 6) if first < 1 else [1.0])
+            res = march(ind.system, loads, touching_start(ind), NewtonOptions(atol=1e-9 * f))
             if not res.success:
                 raise RuntimeError(res.message)
             u = res.steps[-1].x
@@ -392,8 +391,8 @@ def pulley(n_arc: int, tension=100.0, radius=20.0, wrap_deg=120.0):
     load = PointLoad([pts[-1]], pull)
     springs = GroundSpring(pts[1:], nodes[1:], 1e-9)       # the chain starts slack
     system = System(dm, ps, [truss, contact, load, springs])
-    res = march(system, np.linspace(0.25, 2.0, 8), np.zeros(dm.size), lambda s: s, lambda u, s: u,
-                NewtonOptions(atol=1e-9 * tension), MarchOptions(first_increment=0.01), start=0.0)
+    res = march(system, LoadPath(np.linspace(0.25, 2.0, 8), start=0.0), np.zeros(dm.size),
+                NewtonOptions(atol=1e-9 * tension), MarchOptions(first_increment=0.01))
     if not res.success:
         raise RuntimeError(res.message)
     u = res.steps[-1].x
