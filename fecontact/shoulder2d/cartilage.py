@@ -33,6 +33,14 @@ class CartilageLayer:
         check_mesh(mesh, "cartilage mesh")
         return cls(mesh, NeoHookean(fe.c10_MPa, fe.bulk_modulus_MPa), fe.thickness_mm, fe.head_radius_mm)
 
+    def build(self, model) -> list:
+        """The layer as a part of ``model`` (see ``fe_parts.Part``)."""
+        self.attach(model.dofmap, model.pointset, model.centre, model.fe)
+        return self.components
+
+    def outputs(self, model, st) -> dict:
+        return self.contact_outputs(st)
+
     def attach(self, dm, ps, head_centre: int, fe) -> CartilageLayer:
         self.cont = HyperelasticContinuum(self.mesh, self.material, self.thickness_mm)
         dm.claim("cartilage", self.cont)

@@ -15,21 +15,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core.geometry import rotate, unit
 from ..core.muscles import MUSCLES
-from ..errors import InputError
-from ..fe.actuators import PrescribedAngle, TensionConnector
 from ..fe.assembly import DofMap, System
-from ..fe.contact import CircleContact
-from ..fe.loads import AdaptiveStabilization, GroundSpring, PointLoad
 from ..fe.points import PointSet
-from ..fe.ratio_element import RatioElement
 from ..fe.solver import LoadPath, MarchOptions, NewtonOptions, StepRecord, march, newton
-from ..fe.truss import Truss
 from ..result import Result
-from .cable_paths import path_length, wrapped_path
+from .cartilage import CartilageLayer
 from .fe_parameters import FEParameters
-from .loads import gravity_direction
+from .fe_parts import ORIGIN, HeadRelease, standard_parts
 from .parameters import ShoulderParameters
 
 MOMENT_LENGTH_MM = 100.0          # moments divided by this in the convergence test
@@ -51,168 +44,62 @@ class FEStep:
     release_N_per_mm: float = 0.0
 
 
-@dataclass
-class Chain:
-    """A cable chain: its point ids (first one fixed or rigid), trusses and contact."""
-
-    points: np.ndarray
-    trusses: Truss
-    contact: CircleContact
-
-
 class ShoulderFE:
-    """Builds the coupled system. ``head``: 'pinned' (ball-socket, BS) or 'free'
-    (articular contact, AC: needs ``cartilage``, see models.contact_case).
-    ``ratio_schedule``: optional callable alpha_deg -> the six ratios r_K (MUSCLES order,
-    r_MD = 1) at that total abduction, replacing the constant ratios of ``params`` in the
-    ratio element (a muscle whose ratio is zero everywhere should be made deficient)."""
+    """The finite-element shoulder, built from parts (see ``fe_parts``).
+
+    Parameters
+    ----------
+    params : ShoulderParameters
+        Geometry, ratios and loads (mm, N).
+    fe : FEParameters, optional
+        Finite-element settings.
+    head : {'pinned', 'free'}
+        'pinned': ball-socket (BS); 'free': articular contact (AC) with a cartilage layer.
+    cartilage : CartilageLayer, optional
+        The layer of the free head (default: generated from ``fe``).
+    ratio_schedule : callable, optional
+        alpha_deg -> the six ratios r_K (MUSCLES order, r_MD = 1) at that total abduction,
+        replacing the constant ratios of ``params`` (a muscle whose ratio is zero
+        everywhere should be made deficient).
+    parts : sequence of Part, optional
+        Extra parts (ligaments, capsules, other loads), built after the standard ones.
+    """
 
     def __init__(self, params: ShoulderParameters, fe: FEParameters | None = None,
-                 head: str = "pinned", cartilage=None, ratio_schedule=None):
-        self.params, self.fe, self.head = params, fe or FEParameters(), head
-        fe = self.fe
-        dm, ps = DofMap(), PointSet()
-        self.dofmap, self.pointset = dm, ps
-        hum = dm.add("humerus", 3)
-        self.humerus = hum
-        ref = np.zeros(2)
-        centre = ps.add_rigid(ref, ref, hum)
-        self.centre = centre
-        comps = []
-        m = params.muscles
-
-        # ---- middle deltoid: origin -> chain over R_MD -> node 2 -> captor -> node 1 -> connector
-        md = m["MD"]
-        md_nodes = self._chain_nodes("MD", md.origin_mm, md.insertion_mm, md.wrap_radius_mm,
-                                     md.wrap_sense, fe.md_overhang_mm, fe.cable_element_mm)
-        free_md = dm.add("md_chain", 2 * (len(md_nodes) - 1))
-        md_origin = ps.add_fixed(md.origin_mm)
-        md_pts = [md_origin] + [ps.add_node(p, free_md[2 * k], free_md[2 * k + 1])
-                                for k, p in enumerate(md_nodes[1:])]
-        node2 = md_pts[-1]
-        along = unit(np.asarray(md.insertion_mm) - md_nodes[-1])
-        n1 = dm.add("md_node1", 2)
-        node1 = ps.add_node(md_nodes[-1] + fe.captor_length_mm * along, n1[0], n1[1])
-        md_ins = ps.add_rigid(md.insertion_mm, ref, hum)
-        tension = dm.add("md_tension", 1)[0]
-        self.tension_dof = tension
-        self.connector = TensionConnector(node1, md_ins, tension)
-        comps.append(self.connector)
-        k_cable = fe.cable_EA_N / fe.cable_element_mm
-        self.md_chain = self._chain(dm, md_pts, md_nodes, md.wrap_radius_mm, "md_contact", k_cable,
-                                    extra=[node1])
-        comps += [self.md_chain.trusses, self.md_chain.contact]
-
-        # ---- supraspinatus: insertion -> chain over R_SS -> node 7, pulled towards node 8
-        ss = m["SS"]
-        ss_ins = ps.add_rigid(ss.insertion_mm, ref, hum)
-        node8 = ps.add_fixed(ss.origin_mm)
-        if ss.ratio > 0.0:
-            ss_nodes = self._chain_nodes("SS", ss.insertion_mm, ss.origin_mm, ss.wrap_radius_mm,
-                                         -ss.wrap_sense, fe.ss_overhang_mm, fe.cable_element_mm)
-            free_ss = dm.add("ss_chain", 2 * (len(ss_nodes) - 1))
-            ss_pts = [ss_ins] + [ps.add_node(p, free_ss[2 * k], free_ss[2 * k + 1])
-                                 for k, p in enumerate(ss_nodes[1:])]
-            node7 = ss_pts[-1]
-            self.ss_chain = self._chain(dm, ss_pts, ss_nodes, ss.wrap_radius_mm, "ss_contact", k_cable,
-                                        skip_first=True)
-            comps += [self.ss_chain.trusses, self.ss_chain.contact]
-        else:
-            # a deficient SS carries no force: no chain (it would be a slack, singular cable)
-            ss_nodes, ss_pts, node7, self.ss_chain = np.zeros((1, 2)), [ss_ins], ss_ins, None
-
-        # ---- the ratio element: captor 1-2 and the other five pairs
-        pairs = []
-        self.insertion_pts, self.origin_pts = {"MD": md_ins, "SS": ss_ins}, {"MD": md_origin, "SS": node8}
-        for name in MUSCLES[1:]:
-            if name == "SS":
-                pairs.append((node7, node8))
-                continue
-            ins = ps.add_rigid(m[name].insertion_mm, ref, hum)
-            org = ps.add_fixed(m[name].origin_mm)
-            self.insertion_pts[name], self.origin_pts[name] = ins, org
-            pairs.append((ins, org))
-        self.uel = RatioElement((node1, node2), pairs, fe.captor_stiffness_N_per_mm,
-                                fe.captor_length_mm,
-                                params.ratios[1:] if ratio_schedule is None
-                                else (lambda step: np.asarray(ratio_schedule(step.alpha_deg))[1:]))
-        comps.append(self.uel)
-        self.nodes = {"node1": node1, "node2": node2, "node7": node7, "node8": node8}
-
-        # ---- weak springs on the free cable nodes (zero-tension start)
-        free_cable = md_pts[1:] + [node1] + ss_pts[1:]
-        if fe.cable_stabilization_N_per_mm > 0:
-            anchors = np.concatenate([md_nodes[1:], [md_nodes[-1] + fe.captor_length_mm * along],
-                                      ss_nodes[1:]])
-            self.stabilization = GroundSpring(free_cable, anchors, fe.cable_stabilization_N_per_mm)
-            comps.append(self.stabilization)
-        else:
-            self.stabilization = None
-        self.adaptive = AdaptiveStabilization(free_cable)
-        comps.append(self.adaptive)
-
-        # ---- loads: arm weight and hand load on the humeral axis, gravity turned by -alpha_st
-        arm = ps.add_rigid((0.0, -params.arm_com_mm), ref, hum)
-        hand = ps.add_rigid((0.0, -params.hand_distance_mm), ref, hum)
-        weights = np.array([params.arm_weight_N, params.hand_weight_N])
-
-        def gravity(step: FEStep):
-            return weights[:, None] * gravity_direction(step.alpha_st)[None, :]
-
-        self.loads = PointLoad([arm, hand], gravity)
-        comps.append(self.loads)
-        comps.append(PrescribedAngle(tension, hum[2], lambda step: step.alpha_gh))
-
-        # ---- articular contact: the cartilage and its contact with the head
-        self.cartilage = None
-        if head == "free":
-            from .cartilage import CartilageLayer
-
-            cartilage = cartilage or CartilageLayer.default(fe)
-            self.cartilage = cartilage.attach(dm, ps, centre, fe)
-            comps += self.cartilage.components
-            # a spring that holds the head while it is released into contact (off otherwise)
-            comps.append(AdaptiveStabilization([centre], "release_anchor", "release_N_per_mm"))
-        elif head != "pinned":
+                 head: str = "pinned", cartilage=None, ratio_schedule=None, parts=()):
+        if head not in ("pinned", "free"):
             raise ValueError(f"head must be 'pinned' or 'free', not {head!r}")
+        self.params, self.fe, self.head = params, fe or FEParameters(), head
+        self.dofmap, self.pointset = DofMap(), PointSet()
+        self.humerus = self.dofmap.add("humerus", 3)
+        self.centre = self.pointset.add_rigid(ORIGIN, ORIGIN, self.humerus)
+        # handles the parts register for one another and for the outputs
+        self.nodes: dict[str, int] = {}
+        self.insertion_pts: dict[str, int] = {}
+        self.origin_pts: dict[str, int] = {}
+        self.free_cable: list[int] = []
+        self.cable_anchors: list = []
+        self.cartilage = None
+        self.parts = standard_parts(ratio_schedule)
+        if head == "free":
+            self.cartilage = cartilage or CartilageLayer.default(self.fe)
+            self.parts += [self.cartilage, HeadRelease()]
+        self.parts += list(parts)
+        components = [c for part in self.parts for c in part.build(self)]
+        self.system = System(self.dofmap, self.pointset, components, fixed=self._fixed_dofs(),
+                             weights=self._residual_weights())
+        self.u0 = np.zeros(self.dofmap.size)
 
-        weights_vec = np.ones(dm.size)
-        weights_vec[hum[2]] = 1.0 / MOMENT_LENGTH_MM
-        fixed = list(hum[:2]) if head == "pinned" else []
-        if self.cartilage is not None:
-            fixed += list(self.cartilage.fixed_dofs)
-        self.system = System(dm, ps, comps, fixed=fixed, weights=weights_vec)
-        self.u0 = np.zeros(dm.size)
+    def _fixed_dofs(self) -> list[int]:
+        fixed = list(self.humerus[:2]) if self.head == "pinned" else []
+        for part in self.parts:
+            fixed += list(getattr(part, "fixed_dofs", ()))
+        return fixed
 
-    # -- construction helpers ---------------------------------------------------------------
-    def _chain_nodes(self, name, start, end, radius, sense, overhang, element):
-        """Chain nodes from ``start`` over the circle, ``overhang`` past the tangent point on
-        the ``end`` side; checks that the chain never reaches its far end over the sweep."""
-        if radius is None:
-            raise InputError(f"muscles.{name}.wrap_radius_mm", "the finite-element model needs the "
-                             f"{name} wrap circle (a positive radius)")
-        start, end = np.asarray(start, float), np.asarray(end, float)
-        total = path_length(start, end, radius, sense)
-        length = total - np.sqrt(max(end @ end - radius**2, 0.0)) + overhang
-        gh_max = np.radians(180.0 * self.params.rhythm / (1.0 + self.params.rhythm))
-        turns = np.linspace(0.0, gh_max, 181)
-        # the humerus carries the MD insertion (chain end side) and the SS insertion (start)
-        shortest = min(path_length(start, rotate(end, a), radius, sense) if name == "MD"
-                       else path_length(rotate(start, a), end, radius, sense) for a in turns)
-        spare = shortest - length - (self.fe.captor_length_mm if name == "MD" else 0.0)
-        if spare < 2.0:
-            raise InputError(f"fe.{name.lower()}_overhang_mm", f"{overhang:g} mm leaves the {name} chain "
-                             f"{spare:.3g} mm from its end during abduction; allowed: at most "
-                             f"{max(overhang + spare - 2.0, 0.0):.3g} mm")
-        return wrapped_path(start, end, radius, sense, length, element)
-
-    def _chain(self, dm, pts, nodes, radius, block, k_cable, extra=(), skip_first=False):
-        rest = np.linalg.norm(np.diff(nodes, axis=0), axis=1)
-        trusses = Truss(pts[:-1], pts[1:], rest, self.fe.cable_EA_N)
-        contact_pts = list(pts[1:] if skip_first else pts) + list(extra)
-        mult = dm.add(block, len(contact_pts))
-        contact = CircleContact(contact_pts, self.centre, radius, mult, complementarity_scale=1.0)
-        return Chain(np.asarray(pts), trusses, contact)
+    def _residual_weights(self) -> np.ndarray:
+        w = np.ones(self.dofmap.size)
+        w[self.humerus[2]] = 1.0 / MOMENT_LENGTH_MM
+        return w
 
     # -- solving --------------------------------------------------------------------------
     def step(self, alpha_deg: float) -> FEStep:
@@ -231,7 +118,7 @@ class ShoulderFE:
                       self.fe.adaptive_stabilization_N_per_mm)
 
     def outputs(self, u, alpha_deg: float, step: FEStep | None = None) -> dict:
-        """Result-table values (and diagnostics) of a converged state."""
+        """Result-table values (and diagnostics) of a converged state, with every part's."""
         step = step or self.step(alpha_deg)
         st = self.system.state(u, step)
         f_md = self.uel.captor_force(st.x)
@@ -243,16 +130,10 @@ class ShoulderFE:
             f_gh = self.cartilage.head_force(st)
         out = {"alpha_deg": alpha_deg, "alpha_gh_deg": np.degrees(step.alpha_gh),
                "alpha_st_deg": np.degrees(step.alpha_st), "F_GH": f_gh, "forces": forces,
-               "head_x_mm": u[hum[0]], "head_y_mm": u[hum[1]], "translation_mm": u[hum[1]],
-               "md_connector_length_mm": self.connector.length(st.x),
-               "md_tension_N": u[self.tension_dof],
-               "md_wrapped_nodes": int(self.md_chain.contact.active(st).sum()),
-               "ss_wrapped_nodes": int(self.ss_chain.contact.active(st).sum()) if self.ss_chain else 0,
-               "stabilization_max_N": (float(np.abs(self.stabilization.forces(st.x)).max())
-                                       if self.stabilization else 0.0)}
-        out["adaptive_stabilization_max_N"] = float(np.abs(self.adaptive.forces(st)).max())
-        if self.cartilage is not None:
-            out.update(self.cartilage.contact_outputs(st))
+               "head_x_mm": u[hum[0]], "head_y_mm": u[hum[1]], "translation_mm": u[hum[1]]}
+        for part in self.parts:
+            if hasattr(part, "outputs"):
+                out.update(part.outputs(self, st))
         return out
 
     def sweep(self, alpha_deg, on_step=None) -> FESweep:
