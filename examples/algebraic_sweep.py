@@ -5,7 +5,7 @@ import numpy as np
 
 from fecontact import ShoulderParameters, solve_algebraic
 
-params = ShoulderParameters()                         # seed 001, Table A1
+params = ShoulderParameters()                         # Terrier et al. 2008, Table A1
 alpha = np.arange(0.0, 181.0, 15.0)                   # total abduction, degrees
 
 healthy = solve_algebraic(params, alpha).table()

@@ -11,9 +11,9 @@ p = ShoulderParameters()
 angles = np.array([30.0, 75.0, 78.0, 100.0, 104.0, 150.0])
 bs = ShoulderFE(p, head="pinned").sweep(angles).table(p.body_weight_N)
 alg = solve_algebraic(p, angles).table()
+rel_md = np.abs(bs["F_MD_N"] - alg["F_MD_N"]) / alg["F_MD_N"]
+rel_gh = np.abs(bs["F_GH_N"] - alg["F_GH_N"]) / alg["F_GH_N"]
 print(" alpha   F_MD BS    F_MD alg   rel. diff   F_GH BS    F_GH alg   rel. diff")
 for k, a in enumerate(angles):
-    d_md = abs(bs["F_MD_N"][k] - alg["F_MD_N"][k]) / alg["F_MD_N"][k]
-    d_gh = abs(bs["F_GH_N"][k] - alg["F_GH_N"][k]) / alg["F_GH_N"][k]
-    print(f"{a:6.0f} {bs['F_MD_N'][k]:10.3f} {alg['F_MD_N'][k]:10.3f} {d_md:11.2e} "
-          f"{bs['F_GH_N'][k]:10.3f} {alg['F_GH_N'][k]:10.3f} {d_gh:11.2e}")
+    print(f"{a:6.0f} {bs['F_MD_N'][k]:10.3f} {alg['F_MD_N'][k]:10.3f} {rel_md[k]:11.2e} "
+          f"{bs['F_GH_N'][k]:10.3f} {alg['F_GH_N'][k]:10.3f} {rel_gh[k]:11.2e}")

@@ -6,7 +6,9 @@ import numpy as np
 from fecontact import ShoulderParameters, solve_algebraic
 
 alpha = np.arange(0.0, 180.5, 0.5)
+peaks = {}                                  # hand mass (kg) -> (peak F_MD, peak F_GH) in N
 print("hand (kg)  peak F_MD (N)  peak F_GH (N)  peak F_GH (%BW)")
 for mass in (0.0, 2.0, 5.0, 10.0):
     t = solve_algebraic(ShoulderParameters(hand_mass_kg=mass), alpha).table()
+    peaks[mass] = (t["F_MD_N"].max(), t["F_GH_N"].max())
     print(f"{mass:9.0f} {t['F_MD_N'].max():14.1f} {t['F_GH_N'].max():14.1f} {100 * t['F_GH_BW'].max():16.1f}")

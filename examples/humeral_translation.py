@@ -7,9 +7,10 @@ from fecontact import ShoulderParameters
 from fecontact.shoulder2d.fe_model import ShoulderFE
 
 angles = np.array([10.0, 30.0, 60.0, 90.0, 120.0, 150.0])
+tables = {}
 for label, p in (("healthy", ShoulderParameters()),
                  ("SS+SC+IS deficient", ShoulderParameters().with_deficient(["SS", "SC", "IS"]))):
-    t = ShoulderFE(p, head="free").sweep(angles).table(p.body_weight_N, angles)
+    t = tables[label] = ShoulderFE(p, head="free").sweep(angles).table(p.body_weight_N, angles)
     print(f"{label}:  alpha  translation (mm)  contact angle (deg)  peak pressure (MPa)")
     for k, a in enumerate(angles):
         print(f"{'':{len(label)}}  {a:6.0f} {t['translation_mm'][k]:17.3f} {t['contact_angle_deg'][k]:20.2f} "

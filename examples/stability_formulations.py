@@ -1,5 +1,5 @@
-"""Stability formulations of seed 002 on the Orthoload S8R lateral raise (3D model of seed
-000, recorded kinematics, 2.4 kg dumbbell): GH force against the in vivo force, and where it
+"""Stability formulations of Hasan et al. 2025 on the Orthoload S8R lateral raise (3D model
+of Terrier et al. 2010, recorded kinematics, 2.4 kg dumbbell): GH force against the in vivo force, and where it
 points on the glenoid. Run: python examples/stability_formulations.py"""
 
 import numpy as np
@@ -13,10 +13,12 @@ motion = task_motion("lateral", every=2)       # every other frame of the 50 Hz 
 meas = measured("lateral", motion.t)
 in_vivo = 100 * meas.magnitude / p.body_weight_N
 
+rows = {}                  # formulation -> (RMSE %BW, peak %BW, median r_sc, % of frames inside the circle)
 print("formulation   RMSE(%BW)  peak(%BW)  median r_sc  frames inside the 0.5 circle")
 for name in ("none", "circle", "planar", "curve"):
     table, _ = run_stability_3d(p, motion, Stability(name))
     err = 100 * table["R_BW"] - in_vivo
-    print(f"{name:12s} {np.sqrt(np.mean(err**2)):10.1f} {100 * table['R_BW'].max():10.0f} "
-          f"{np.median(table['r_sc']):12.2f} {100 * table['inside_circle'].mean():10.0f} %")
+    rows[name] = (np.sqrt(np.mean(err**2)), 100 * table["R_BW"].max(), np.median(table["r_sc"]),
+                  100 * table["inside_circle"].mean())
+    print(f"{name:12s} {rows[name][0]:10.1f} {rows[name][1]:10.0f} {rows[name][2]:12.2f} {rows[name][3]:10.0f} %")
 print(f"in vivo peak {in_vivo.max():.0f} %BW")

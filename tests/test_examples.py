@@ -1,43 +1,104 @@
-"""Every example is also a test: it runs, exits 0, and prints the numbers it promises."""
+"""Every example is also a test: it runs (imported with runpy, as a user would run it) and
+the numbers it computes are checked against independent references."""
 
-import subprocess
-import sys
+import runpy
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-EXAMPLES = sorted((Path(__file__).parents[1] / "examples").glob("*.py"))
+from fecontact import ShoulderParameters
+
+EXAMPLES = Path(__file__).parents[1] / "examples"
 
 
-@pytest.mark.parametrize("script", EXAMPLES, ids=[p.name for p in EXAMPLES])
-def test_example_runs(script, tmp_path):
-    proc = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
-                          text=True, timeout=600)
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.strip()
+def run(name: str, tmp_path, monkeypatch) -> dict:
+    monkeypatch.chdir(tmp_path)
+    return runpy.run_path(str(EXAMPLES / name), run_name="__main__")
 
 
-def test_handheld_example_numbers(tmp_path):
-    script = next(p for p in EXAMPLES if p.name == "handheld_load.py")
-    out = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
-                         text=True, check=True).stdout.splitlines()
-    ten = [float(v) for v in out[-1].split()]
-    assert ten[0] == 10.0 and abs(ten[1] - 1160) < 12 and abs(ten[2] - 3800) < 40
+def test_every_example_is_tested():
+    tested = {"algebraic_sweep.py", "bs_vs_algebraic.py", "handheld_load.py", "humeral_translation.py",
+              "stability_formulations.py", "capsule.py"}
+    assert {p.name for p in EXAMPLES.glob("*.py")} == tested
 
 
-def test_fe_example_numbers(tmp_path):
-    script = next(p for p in EXAMPLES if p.name == "bs_vs_algebraic.py")
-    out = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
-                         text=True, check=True).stdout.splitlines()[1:]
-    diffs = [float(v) for line in out for v in (line.split()[3], line.split()[6])]
-    assert len(diffs) == 12 and max(diffs) < 1e-4                 # BS within 0.01 % of S1
+def test_algebraic_sweep(tmp_path, monkeypatch, capsys):
+    v = run("algebraic_sweep.py", tmp_path, monkeypatch)
+    healthy, tear = v["healthy"], v["tear"]
+    assert capsys.readouterr().out.count("\n") == len(v["alpha"]) + 1
+    # the torn cuff moves the contact superiorly at every loaded angle up to 150 degrees
+    loaded = (v["alpha"] > 0) & (v["alpha"] <= 150)
+    assert np.all(tear["contact_angle_deg"][loaded] > healthy["contact_angle_deg"][loaded])
 
 
-def test_stability_example_numbers(tmp_path):
-    script = next(p for p in EXAMPLES if p.name == "stability_formulations.py")
-    out = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
-                         text=True, check=True).stdout.splitlines()
-    rows = {line.split()[0]: [float(v) for v in line.split()[1:5]] for line in out[1:5]}
+def test_handheld_load(tmp_path, monkeypatch):
+    peaks = run("handheld_load.py", tmp_path, monkeypatch)["peaks"]
+    f_md, f_gh = peaks[10.0]
+    assert abs(f_md - 1160) < 12 and abs(f_gh - 3800) < 40           # Terrier et al. 2008, Table A1
+    assert [peaks[m][1] for m in sorted(peaks)] == sorted(peaks[m][1] for m in peaks)
+
+
+def test_bs_vs_algebraic(tmp_path, monkeypatch):
+    v = run("bs_vs_algebraic.py", tmp_path, monkeypatch)
+    assert len(v["rel_md"]) == 6 and max(v["rel_md"].max(), v["rel_gh"].max()) < 1e-4   # within 0.01 %
+
+
+def test_humeral_translation(tmp_path, monkeypatch):
+    tables = run("humeral_translation.py", tmp_path, monkeypatch)["tables"]
+    healthy, tear = tables["healthy"], tables["SS+SC+IS deficient"]
+    assert np.all(healthy["converged"] == 1)
+    assert abs(healthy["translation_mm"][1] - 0.46) < 0.05                # +0.5 mm at 30 deg in the paper
+    assert np.nanmax(tear["translation_mm"]) > 2.5                          # the tear: about 3 mm superior
+
+
+def test_stability_formulations(tmp_path, monkeypatch):
+    rows = run("stability_formulations.py", tmp_path, monkeypatch)["rows"]
     assert rows["none"][3] < 90 and rows["circle"][3] == 100             # circle keeps it inside
     assert rows["planar"][2] < rows["circle"][2]                         # penalty: more central
     assert abs(rows["none"][0] - 38.4) < 3                               # the study's RMSE
+
+
+@pytest.fixture(scope="module")
+def capsule_run(tmp_path_factory):
+    mp = pytest.MonkeyPatch()
+    try:
+        return run("capsule.py", tmp_path_factory.mktemp("capsule"), mp)
+    finally:
+        mp.undo()
+
+
+def test_capsule_restores_low_angle_equilibrium(capsule_run):
+    v = capsule_run
+    assert not v["without"].success and min(v["plain"]) >= 3.0           # the known limit
+    assert v["with_capsule"].success and sorted(v["rows"]) == sorted(v["angles"])
+
+
+def test_capsule_force_is_its_spring_law(capsule_run):
+    """T = k (L - L_slack) from the head position, or 0 while slack (tension only)."""
+    v = capsule_run
+    cap = v["capsule"]
+    for r in v["rows"].values():
+        length = np.hypot(cap.anchor_mm[0] - r["head_x_mm"], cap.anchor_mm[1] - r["head_y_mm"])
+        expected = max(cap.stiffness_N_per_mm * (length - cap.slack_length_mm), 0.0)
+        assert r["capsule_N"] == pytest.approx(expected, abs=1e-9)
+
+
+def test_slack_capsule_changes_nothing(capsule_run):
+    v = capsule_run
+    slack = [a for a, r in v["rows"].items() if r["capsule_N"] == 0.0]
+    assert len(slack) >= 5
+    for a in slack:
+        assert v["rows"][a]["translation_mm"] == pytest.approx(v["plain"][a]["translation_mm"], abs=1e-8)
+        assert np.allclose(v["rows"][a]["forces"], v["plain"][a]["forces"], rtol=1e-8, atol=1e-8)
+
+
+def test_capsule_carries_the_arm_at_rest(capsule_run):
+    """At 0 deg the muscles are slack: capsule + joint force + the arm's weight balance."""
+    v = capsule_run
+    r, cap = v["rows"][0.0], v["capsule"]
+    assert np.abs(r["forces"]).max() < 1e-6
+    e = np.array(cap.anchor_mm) - np.array([r["head_x_mm"], r["head_y_mm"]])
+    weight = np.array([0.0, -ShoulderParameters().arm_weight_N])
+    residual = r["capsule_N"] * e / np.linalg.norm(e) + r["F_GH"] + weight
+    assert np.abs(residual).max() < 1e-5
