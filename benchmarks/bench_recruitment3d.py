@@ -22,7 +22,7 @@ for name in ("slow", "rotation", "fast", "invivo", "slow-2001"):
         idx = np.linspace(0, len(m.t) - 1, 2001).round().astype(int)
         m.t, m.q, m.qdot, m.qddot = np.linspace(m.t[0], m.t[-1], 2001), m.q[idx], m.qdot[idx], m.qddot[idx]
     t0 = time.perf_counter()
-    table, meta = run_motion(p, m)
+    table = run_motion(p, m).table()
     wall = time.perf_counter() - t0
     qp = table["bounded_qp"] > 0
     print(f"| {name} | {len(m.t)} | {int(qp.sum())} | {int((table['status_ok'] == 0).sum())} | {wall:.3f} | "

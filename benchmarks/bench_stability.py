@@ -23,7 +23,8 @@ for name in FORMULATIONS:
     paths = ["convex", "nonlinear"] if name in convex else ["nonlinear"]
     for path in paths:
         t0 = time.perf_counter()
-        table, meta = run_stability_3d(p, motion, Stability(name), path)
+        res = run_stability_3d(p, motion, Stability(name), path)
+        table, meta = res.table(), res.meta
         wall = time.perf_counter() - t0
         print(f"| {name} | {path} | {wall:.2f} | {np.mean(table['solve_ms']):.2f} | {np.max(table['solve_ms']):.1f} | "
               f"{len(meta['failed_frames'])} |", flush=True)

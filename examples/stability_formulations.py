@@ -16,7 +16,7 @@ in_vivo = 100 * meas.magnitude / p.body_weight_N
 rows = {}                  # formulation -> (RMSE %BW, peak %BW, median r_sc, % of frames inside the circle)
 print("formulation   RMSE(%BW)  peak(%BW)  median r_sc  frames inside the 0.5 circle")
 for name in ("none", "circle", "planar", "curve"):
-    table, _ = run_stability_3d(p, motion, Stability(name))
+    table = run_stability_3d(p, motion, Stability(name)).table()
     err = 100 * table["R_BW"] - in_vivo
     rows[name] = (np.sqrt(np.mean(err**2)), 100 * table["R_BW"].max(), np.median(table["r_sc"]),
                   100 * table["inside_circle"].mean())

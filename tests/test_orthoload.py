@@ -44,7 +44,7 @@ def runs():
         m = task_motion(task, every=4)
         meas = measured(task, m.t)
         for name in ("none", "point", "circle", "ellipse", "polynomial", "planar", "curve"):
-            t, _ = run_stability_3d(p, m, Stability(name))
+            t = run_stability_3d(p, m, Stability(name)).table()
             out[task, name] = (t, compare(t, meas, Stability(name), p.body_weight_N))
     return out
 

@@ -74,7 +74,7 @@ def test_null_space_qp_matches_a_direct_qp_and_the_arm_is_in_equilibrium():
 
 
 def test_spec_reading_of_the_quasi_static_abduction():
-    t, meta = run_motion(P3, paper_movement("slow", step=0.05))
+    t = run_motion(P3, paper_movement("slow", step=0.05)).table()
     i = int(np.argmax(t["R_BW"]))
     assert t["R_BW"][i] == pytest.approx(0.89, abs=0.02)
     assert -t["theta_deg"][i] == pytest.approx(85.0, abs=5.0)
@@ -83,7 +83,7 @@ def test_spec_reading_of_the_quasi_static_abduction():
     assert np.all(t["F_AD_N"][low] < 0.05 * t["F_MD_N"][low] + 1e-6)
     forces = np.column_stack([t[f"F_{m}_N"] for m in ("MD", "AD", "PD", "SS", "SC", "IS")])
     assert np.all(np.argmax(forces[1:], axis=1) == 0)                 # MD dominant
-    t2, _ = run_motion(P3.replace(hand_mass_kg=2.0), paper_movement("slow", step=0.05))
+    t2 = run_motion(P3.replace(hand_mass_kg=2.0), paper_movement("slow", step=0.05)).table()
     k = int(np.argmin(np.abs(-t2["theta_deg"] - 45)))
     assert t2["R_BW"][k] == pytest.approx(1.19, abs=0.03)
 
@@ -167,7 +167,7 @@ def test_conjunct_rotation_beyond_125_degrees_is_reported_as_geometrically_infea
 
 def test_vectorised_motion_equals_frame_by_frame():
     motion = paper_movement("rotation", step=0.25)
-    t, _ = run_motion(P3, motion)
+    t = run_motion(P3, motion).table()
     for k in range(0, len(motion.t), 5):
         fr = recruit(P3, motion.q[k], motion.qdot[k], motion.qddot[k])
         if fr.status == "ok":
@@ -180,7 +180,7 @@ def test_reaction_compresses_the_glenoid_and_its_direction_matches_the_stability
     from fecontact.stability.formulations import Stability
     from fecontact.stability.frame import FrameProblem, solve_frame
 
-    t, _ = run_motion(P3, paper_movement("slow", step=0.1))
+    t = run_motion(P3, paper_movement("slow", step=0.1)).table()
     assert np.all(t["R_compression_N"][1:] > 0)
     k = int(np.argmin(np.abs(-t["theta_deg"] - 60)))
     q = np.radians([t["phi_deg"][k], t["theta_deg"][k], t["psi_deg"][k]])

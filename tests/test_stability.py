@@ -12,7 +12,8 @@ from fecontact.shoulder3d.movements import paper_movement
 from fecontact.shoulder3d.parameters import Shoulder3DParameters
 from fecontact.shoulder3d.recruitment import arm_state
 from fecontact.stability.formulations import Stability, curve_tan2, inside, perimeter_limit, polynomial_limit
-from fecontact.stability.frame import FrameProblem, _nonlinear_problem, objective, solve_frame
+from fecontact.stability.frame import FrameProblem, nonlinear_problem, objective, solve_frame
+from fecontact.stability.registry import formulation
 
 P3 = Shoulder3DParameters()
 CONVEX = ["none", "point", "circle", "ellipse", "planar", "conditional"]
@@ -50,8 +51,8 @@ def test_convex_and_nonlinear_paths_agree_2d(name):
 
     st = Stability(name, scale=0.2 if name not in ("planar", "none") else 1.0, reserve_weight=None)
     alpha = np.arange(10.0, 171.0, 20.0)
-    a, fa = recruit_2d(ShoulderParameters(), alpha, st, path="convex")
-    b, fb = recruit_2d(ShoulderParameters(), alpha, st, path="nonlinear")
+    ra, rb = (recruit_2d(ShoulderParameters(), alpha, st, path=path) for path in ("convex", "nonlinear"))
+    a, fa, b, fb = ra.table(), ra.parts["frames"], rb.table(), rb.parts["frames"]
     assert np.array_equal(a["success"], b["success"]) and a["success"].sum() >= 6
     for x, y in zip(fa, fb):
         if x.success:
@@ -92,7 +93,8 @@ def test_analytic_gradients_match_finite_differences(branch):
     st = Stability(name)
     prob = problems_3d()[3]
     x = np.concatenate([0.3 * prob.fmax, [0.1, -0.2, 0.05]])
-    fun, jac, cons = _nonlinear_problem(prob, st, branch)
+    branches = formulation(st).branches(st)            # the conditional penalty: its second branch
+    fun, jac, cons, _ = nonlinear_problem(prob, st, branches[-1] if branch.startswith("conditional") else branches[0])
     h = 1e-6 * np.maximum(1.0, np.abs(x))
     num = np.array([(fun(x + e) - fun(x - e)) / (2 * e.max()) for e in np.diag(h)])
     assert np.allclose(jac(x), num, rtol=1e-5, atol=1e-9)
@@ -137,7 +139,8 @@ def test_2d_recruitment_without_stability_is_an_independent_qp():
 
     params = ShoulderParameters()
     alpha = np.array([15.0, 45.0, 90.0, 135.0])
-    table, frames = recruit_2d(params, alpha, Stability("none", reserve_weight=None))
+    res = recruit_2d(params, alpha, Stability("none", reserve_weight=None))
+    table, frames = res.table(), res.parts["frames"]
     fmax = fmax_2d()
     for prob, fr in zip(problems_2d(params, alpha, fmax)[0], frames):
         ref = qpsolvers.solve_qp(np.diag(2 / fmax**2), np.zeros(6), A=prob.W, b=prob.Q, lb=np.zeros(6),

@@ -29,8 +29,8 @@ def at(t, deg):
 def main(out: Path) -> str:
     out.mkdir(parents=True, exist_ok=True)
     p = Shoulder3DParameters()
-    res = {mv: run_motion(p, paper_movement(mv, 0.01))[0] for mv in ("slow", "rotation", "fast", "invivo")}
-    two = run_motion(p.replace(hand_mass_kg=2.0), paper_movement("slow", 0.01))[0]
+    res = {mv: run_motion(p, paper_movement(mv, 0.01)).table() for mv in ("slow", "rotation", "fast", "invivo")}
+    two = run_motion(p.replace(hand_mass_kg=2.0), paper_movement("slow", 0.01)).table()
     for mv, t in res.items():
         plot_recruit3d(t, out / f"fig4_{mv}.png", mv)
     elev = np.radians(np.arange(0, 151, 2.0))
@@ -48,7 +48,7 @@ def main(out: Path) -> str:
     el = -arms[:, 1, :]
     ok_rot = res["rotation"]["status_ok"] > 0
     el_rot = -res["rotation"]["theta_deg"]
-    rise = {up: 100 * np.nanmax(run_motion(p, minimum_jerk(0.01, up=up))[0]["R_BW"]) for up in (1.0, 2.0, 3.0)}
+    rise = {up: 100 * np.nanmax(run_motion(p, minimum_jerk(0.01, up=up)).table()["R_BW"]) for up in (1.0, 2.0, 3.0)}
     rows = [
         ("slow abduction, peak reaction (%BW)", "87", f"{100 * np.nanmax(res['slow']['R_BW']):.1f}"),
         ("conjunct rotation, peak reaction (%BW)", "99",

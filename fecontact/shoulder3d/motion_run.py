@@ -10,6 +10,7 @@ import numpy as np
 
 from ..core.joint_force import glenoid_split, shear_ratio
 from ..core.muscles import MUSCLES
+from ..result import StudyResult
 from .movements import Motion
 from .parameters import Shoulder3DParameters
 from .recruitment import arm_state, recruit_state
@@ -40,7 +41,9 @@ def motion_columns(p: Shoulder3DParameters, motion: Motion, s, forces, reaction)
     return table
 
 
-def run_motion(p: Shoulder3DParameters, motion: Motion) -> tuple[dict, dict]:
+def run_motion(p: Shoulder3DParameters, motion: Motion) -> StudyResult:
+    """The 3D recruitment over ``motion``: ``table()`` one row per frame; ``meta``: motion,
+    frames, infeasible frames (time, why), wall time. ``success``: every frame feasible."""
     t0 = time.perf_counter()
     s = arm_state(p, motion.q, motion.qdot, motion.qddot, motion.scapula)
     frames = [recruit_state(p, s, k) for k in range(len(motion.t))]
@@ -51,6 +54,7 @@ def run_motion(p: Shoulder3DParameters, motion: Motion) -> tuple[dict, dict]:
     table["bounded_qp"] = np.array([float(f.bounded) for f in frames])
     table["solve_ms"] = np.array([1e3 * f.solve_s for f in frames])
     infeasible = [(float(motion.t[k]), f.status) for k, f in enumerate(frames) if f.status != "ok"]
-    meta = {"motion": motion.name, "frames": len(motion.t), "infeasible_frames": infeasible,
-            "wall_s": time.perf_counter() - t0}
-    return table, meta
+    wall = time.perf_counter() - t0
+    meta = {"motion": motion.name, "frames": len(motion.t), "infeasible_frames": infeasible, "wall_s": wall}
+    message = "every frame solved" if not infeasible else f"{len(infeasible)} infeasible frames"
+    return StudyResult(not infeasible, message, 0, {"solve": wall}, motion.name, table, {"frames": frames}, meta)

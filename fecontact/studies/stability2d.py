@@ -12,11 +12,14 @@ glenoid is -F_GH,y (so v / c = tan of the contact angle beta of results.py).
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from ..core.geometry import cross
 from ..core.joint_force import gh_columns
 from ..core.muscles import MUSCLES
+from ..result import StudyResult
 from ..shoulder2d.algebraic import check_angles
 from ..shoulder2d.loads import external_loads
 from ..shoulder2d.muscle_lines import muscle_lines
@@ -46,8 +49,11 @@ def problems_2d(params: ShoulderParameters, alpha_deg, fmax) -> tuple[list[Frame
     return probs, gh_deg, st_deg
 
 
-def recruit_2d(params: ShoulderParameters, alpha_deg, stability: Stability, strength=None, path="auto"):
-    """(table, frames): result-table columns plus the recruitment outputs, per angle."""
+def recruit_2d(params: ShoulderParameters, alpha_deg, stability: Stability, strength=None,
+               path="auto") -> StudyResult:
+    """Recruitment with ``stability`` over the angles: ``table()`` the result-table columns
+    plus the recruitment outputs, per angle; ``parts["frames"]``: the per-angle results."""
+    t0 = time.perf_counter()
     fmax = fmax_2d(strength)
     probs, gh_deg, st_deg = problems_2d(params, alpha_deg, fmax)
     frames, prev = [], None
@@ -63,4 +69,10 @@ def recruit_2d(params: ShoulderParameters, alpha_deg, stability: Stability, stre
     table.update({f"F_{m}_N": forces[:, j] for j, m in enumerate(MUSCLES)})
     table.update(gh_columns(f_gh, params.body_weight_N))
     table.update(frame_columns(frames, forces))
-    return table, frames
+    failed = [(float(a), f.message) for a, f in zip(alpha, frames) if not f.success]
+    wall = time.perf_counter() - t0
+    meta = {"stability": stability.name, "u": stability.u, "scale": stability.scale,
+            "reserve_weight": stability.reserve_weight, "path": path, "frames": len(alpha), "failed_frames": failed,
+            "wall_s": wall}
+    return StudyResult(not failed, "every angle solved" if not failed else f"{len(failed)} angles without a solution",
+                       sum(f.nit for f in frames), {"solve": wall}, stability.name, table, {"frames": frames}, meta)

@@ -7,6 +7,7 @@ import time
 
 import numpy as np
 
+from ..result import StudyResult
 from ..shoulder3d.motion_run import motion_columns
 from ..shoulder3d.movements import Motion
 from ..shoulder3d.parameters import Shoulder3DParameters
@@ -21,10 +22,11 @@ def frame_problems(p: Shoulder3DParameters, motion: Motion):
                for k in range(len(motion.t))]
 
 
-def run_stability_3d(p: Shoulder3DParameters, motion: Motion, stability: Stability, path: str = "auto"):
-    """(table, meta): time, angles, Q, muscle forces and % Fmax, reserves, reaction (thorax
-    and glenoid frames, %BW), direction on the glenoid plane, r_sc, inside flags, rotator
-    cuff share, solve time."""
+def run_stability_3d(p: Shoulder3DParameters, motion: Motion, stability: Stability, path: str = "auto") -> StudyResult:
+    """Recruitment with ``stability`` over ``motion``. ``table()``: time, angles, Q, muscle
+    forces and % Fmax, reserves, reaction (thorax and glenoid frames, %BW), direction on the
+    glenoid plane, r_sc, inside flags, rotator cuff share, solve time; ``parts["frames"]``:
+    the per-frame results; ``meta``: formulation, path, failed frames, wall time."""
     t0 = time.perf_counter()
     s, probs = frame_problems(p, motion)
     frames, prev = [], None
@@ -40,4 +42,6 @@ def run_stability_3d(p: Shoulder3DParameters, motion: Motion, stability: Stabili
     meta = {"motion": motion.name, "stability": stability.name, "u": stability.u, "scale": stability.scale,
             "reserve_weight": stability.reserve_weight, "path": path, "frames": len(motion.t),
             "failed_frames": failed, "wall_s": time.perf_counter() - t0}
-    return table, meta
+    return StudyResult(not failed, "every frame solved" if not failed else f"{len(failed)} frames without a solution",
+                       sum(f.nit for f in frames), {"solve": meta["wall_s"]}, stability.name, table,
+                       {"frames": frames}, meta)

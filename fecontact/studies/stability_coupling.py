@@ -43,7 +43,7 @@ def couple(name: str, angles, params: ShoulderParameters | None = None, fe=None)
     """(rigid table, FE table, info) of one formulation."""
     params = params or ShoulderParameters()
     st = Stability(name, reserve_weight=None)
-    rigid, _ = recruit_2d(params, angles, st)
+    rigid = recruit_2d(params, angles, st).table()
     schedule, used, deficient = ratio_schedule(rigid, fmax_2d())
     base = params.with_deficient(deficient) if deficient else params
     fe_angles = np.asarray([a for a in angles if used.min() <= a <= used.max()], dtype=float)

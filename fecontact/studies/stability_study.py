@@ -87,7 +87,7 @@ def run_study(tasks=tuple(TASKS), sensitivity: bool = True, on_run=None, every: 
         meas_all[task], tables[task] = meas, {}
         for st in variants(sensitivity, formulations):
             t0 = time.perf_counter()
-            table, _ = run_stability_3d(p, motion, st)
+            table = run_stability_3d(p, motion, st).table()
             wall = time.perf_counter() - t0
             label = label_of(st)
             tables[task][label] = table

@@ -1,0 +1,112 @@
+"""``fecontact recruit``: muscle recruitment with a stability formulation of Hasan et al.
+2025, on the 2D model (an abduction sweep) or the 3D model (a movement, a motion file or an
+Orthoload task)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._version import __version__
+from ..errors import InputError
+from ..stability.formulations import FORMULATIONS, Stability
+from . import options
+from .recruit3d import movement, shoulder3d_parameters
+
+FILES = ("recruit.csv", "recruit.json", "recruit.png")
+
+
+def add(sub) -> None:
+    rc = sub.add_parser("recruit", help="muscle recruitment with a stability formulation (Hasan et al. 2025), "
+                        "2D or 3D",
+                        description="Static optimisation, min sum (F/Fmax)^2 (+ penalty) under equilibrium, "
+                        "0 <= F <= Fmax and the chosen stability formulation. 2D: the algebraic model's "
+                        "geometry over an abduction sweep; 3D: Terrier et al. 2010's model over a movement, a "
+                        "motion file or an Orthoload task. Writes OUT/recruit.csv, recruit.json, recruit.png.")
+    rc.add_argument("--model", default="3d", choices=["2d", "3d"], help="2d or 3d (default 3d)")
+    rc.add_argument("--stability", default="none", metavar="NAME", help=", ".join(FORMULATIONS))
+    rc.add_argument("--u", type=float, default=3.0, help="penalty weight (default 3)")
+    rc.add_argument("--scale", type=float, default=1.0, help="perimeter scale (default 1)")
+    rc.add_argument("--reserve-weight", default="10", metavar="V|none",
+                    help="weight of the squared reserve moments (default 10; none: no reserves)")
+    rc.add_argument("--path", default="auto", choices=["auto", "convex", "nonlinear"],
+                    help="solution path (default auto: convex where the formulation has one)")
+    rc.add_argument("--movement", default=None, metavar="NAME|FILE", help="3d: slow, rotation, fast, invivo, or a file")
+    rc.add_argument("--motion", default=None, metavar="FILE.mot", help="3d: an OpenSim .mot (or CSV) motion")
+    rc.add_argument("--task", default=None, metavar="NAME", help="3d: Orthoload task lateral, anterior or posterior "
+                    "(its kinematics, 2.4 kg dumbbell, 830 N subject)")
+    options.add_hand_mass(rc)
+    options.add_columns(rc)
+    rc.add_argument("--step", type=float, default=None, metavar="S|DEG", help="3d: time step of the paper's "
+                    "movements (s, default 0.01); 2d: angle step (deg, default 1)")
+    rc.add_argument("--from", dest="start", type=float, default=0.0, metavar="DEG", help="2d: first angle")
+    rc.add_argument("--to", dest="stop", type=float, default=180.0, metavar="DEG", help="2d: last angle")
+    rc.add_argument("--config", metavar="FILE.toml", help="2d: parameters; 3d: its [shoulder3d] table")
+    options.add_output(rc)
+    rc.set_defaults(run=run)
+
+
+def stability(args) -> Stability:
+    """The formulation and its parameters from --stability, --u, --scale, --reserve-weight."""
+    text = str(args.reserve_weight).strip().lower()
+    if text == "none":
+        reserve = None
+    else:
+        try:
+            reserve = float(text)
+        except ValueError:
+            raise InputError("--reserve-weight", f"{args.reserve_weight!r} is not a number or 'none'") from None
+    try:
+        return Stability(args.stability, u=args.u, scale=args.scale, reserve_weight=reserve)
+    except InputError as err:
+        field = {"u": "--u", "scale": "--scale", "reserve_weight": "--reserve-weight"}.get(err.field, err.field)
+        raise options.renamed(field, err) from None
+
+
+def _recruit_2d(args, st: Stability):
+    from ..studies.stability2d import recruit_2d
+    from ..studies.sweep import sweep_angles
+
+    for flag, value in (("--movement", args.movement), ("--motion", args.motion), ("--task", args.task)):
+        if value is not None:
+            raise InputError(flag, "only for --model 3d (the 2D model sweeps abduction: --from, --to, --step)")
+    params = options.shoulder_parameters(args)
+    angles = sweep_angles(args.start, args.stop, 1.0 if args.step is None else args.step)
+    return angles, (lambda: recruit_2d(params, angles, st, path=args.path)), ("alpha_deg", "abduction (deg)", "F_GH_BW")
+
+
+def _recruit_3d(args, st: Stability):
+    from ..studies.stability3d import run_stability_3d
+
+    cols = options.columns(args)
+    if sum(a is not None for a in (args.movement, args.motion, args.task)) > 1:
+        raise InputError("--movement", "give one of --movement, --motion, --task")
+    base = shoulder3d_parameters(args.config)
+    if args.task is not None:
+        from ..shoulder3d.orthoload import subject_parameters, task_motion
+
+        motion, p = task_motion(args.task), subject_parameters(base)
+    else:
+        name = args.motion or args.movement or "slow"
+        motion, p = movement(name, args.step, cols, "--motion" if args.motion else "--movement"), base
+    p = options.with_hand_mass(p, args.hand_mass)
+    return motion.t, (lambda: run_stability_3d(p, motion, st, args.path)), ("time_s", "time (s)", "R_BW")
+
+
+def run(args) -> int:
+    from ..io.files import ensure_dir, prepare_output, write_json, write_table
+    from ..plotting.stability import plot_recruit
+
+    st = stability(args)
+    _, solve, (x_key, x_label, peak_key) = _recruit_2d(args, st) if args.model == "2d" else _recruit_3d(args, st)
+    out = ensure_dir(prepare_output(args.out, FILES, args.force))
+    res = solve()
+    table, meta = res.table(), dict(res.meta, model=args.model)
+    write_table(out / "recruit.csv", table, list(table))
+    write_json(out / "recruit.json", dict(meta, version=__version__))
+    plot_recruit(table, out / "recruit.png", f"{args.model} recruitment, stability {st.name}", x_key, x_label,
+                 st.glenoid_distance_mm)
+    failed = len(meta["failed_frames"])
+    print(f"{args.model} recruitment ({st.name}): {meta['frames']} frames, peak GH force "
+          f"{100 * np.nanmax(table[peak_key]):.1f} %BW, {failed} frames without a solution, "
+          f"{meta['wall_s']:.2f} s; written to {out}")
+    return options.EXIT_OK if failed == 0 else options.EXIT_SOLVER

@@ -1,0 +1,72 @@
+"""``fecontact recruit3d``: the 3D rigid shoulder of Terrier et al. 2010 over a movement
+(pseudo-inverse and null-space recruitment). SI units inside; angles in degrees."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .._version import __version__
+from ..errors import InputError
+from . import options
+
+FILES = ("recruit3d.csv", "recruit3d.json", "recruit3d.png")
+
+
+def add(sub) -> None:
+    r3 = sub.add_parser("recruit3d", help="3D recruitment (Terrier et al. 2010): pseudo-inverse and null-space QP",
+                        description="Drive the 3D rigid shoulder of Terrier et al. 2010 through a movement (slow, "
+                        "rotation, fast, invivo, or a .mot/.csv file with plane_elv, shoulder_elv, "
+                        "axial_rot in degrees) and write OUT/recruit3d.csv (per frame: angles, Q, "
+                        "forces and % Fmax, reaction in thorax and glenoid frames, %BW, glenoid-plane "
+                        "direction, stability ratio, solve time), recruit3d.json and recruit3d.png.")
+    r3.add_argument("--movement", default="slow", metavar="NAME|FILE", help="slow, rotation, fast, invivo or a file")
+    options.add_hand_mass(r3, where="at 0.64 m")
+    options.add_columns(r3)
+    r3.add_argument("--step", type=float, default=0.01, metavar="S", help="time step of the paper's movements (s)")
+    r3.add_argument("--config", metavar="FILE.toml", help="its [shoulder3d] table overrides "
+                    "Terrier et al. 2010 Table 1 "
+                    "(scalars of Shoulder3DParameters and [shoulder3d.muscles.NAME] tables)")
+    options.add_output(r3)
+    r3.set_defaults(run=run)
+
+
+def shoulder3d_parameters(config):
+    """The 3D parameters: Table 1 of Terrier et al. 2010, or the [shoulder3d] table of
+    the config file ``config`` on top of it."""
+    from ..io.config import load_3d_parameters
+    from ..shoulder3d.parameters import Shoulder3DParameters
+
+    return load_3d_parameters(config) if config else Shoulder3DParameters()
+
+
+def movement(name: str, step: float | None, cols, field: str = "--movement"):
+    """A paper movement by name (sampled every ``step`` s) or a motion file."""
+    from ..shoulder3d.movements import paper_movement, read_motion
+
+    if Path(name).suffix.lower() in (".mot", ".csv"):
+        return read_motion(name, columns=cols, field=field)
+    step = 0.01 if step is None else step
+    if not step > 0:
+        raise InputError("--step", f"{step:g} s not allowed: the step must be > 0 s")
+    return paper_movement(name, step)
+
+
+def run(args) -> int:
+    from ..io.files import ensure_dir, prepare_output, write_json, write_table
+    from ..plotting.shoulder import plot_recruit3d
+    from ..shoulder3d.motion_run import run_motion
+
+    p = options.with_hand_mass(shoulder3d_parameters(args.config), args.hand_mass)
+    motion = movement(args.movement, args.step, options.columns(args))
+    out = ensure_dir(prepare_output(args.out, FILES, args.force))
+    res = run_motion(p, motion)
+    table = res.table()
+    write_table(out / "recruit3d.csv", table, list(table))
+    write_json(out / "recruit3d.json", dict(res.meta, hand_mass_kg=p.hand_mass_kg, version=__version__))
+    plot_recruit3d(table, out / "recruit3d.png", motion.name)
+    ok = table["status_ok"] > 0
+    print(f"{motion.name}: {len(ok)} frames, peak reaction {100 * np.nanmax(table['R_BW']):.1f} %BW, "
+          f"{int((~ok).sum())} infeasible frames, {res.meta['wall_s']:.2f} s; written to {out}")
+    return options.EXIT_OK if res.success else options.EXIT_SOLVER

@@ -1,0 +1,101 @@
+"""``fecontact study``: rotator-cuff deficiency, handheld load, the stability formulations
+against the in vivo forces, and the 2D formulations coupled with articular contact."""
+
+from __future__ import annotations
+
+from ..errors import InputError
+from ..stability.formulations import FORMULATIONS
+from . import options, outputs
+
+STUDIES = ("deficiency", "load", "stability", "coupling")
+
+
+def add(sub) -> None:
+    st = sub.add_parser("study", help="studies: rotator cuff deficiency, handheld load, stability formulations, "
+                        "2D stability coupled with articular contact",
+                        description="deficiency: healthy, SS, SS+IS and SS+SC+IS deficient shoulders "
+                        "(translation, contact angle); load: handheld mass 0 to 10 kg (maximal "
+                        "translation, F_GH, F_MD); each writes one table and one figure into OUT. "
+                        "stability: every stability formulation of Hasan et al. 2025 on the three "
+                        "Orthoload S8R raises against the in vivo force (summary table, per-frame tables, "
+                        "figures). coupling: each formulation's 2D recruitment turned into angle-dependent "
+                        "muscle ratios for the articular-contact model (contact angle and translation).")
+    st.add_argument("name", choices=STUDIES, help="which study")
+    st.add_argument("--from", dest="start", type=float, default=10.0, metavar="DEG", help="first angle (default 10)")
+    st.add_argument("--to", dest="stop", type=float, default=170.0, metavar="DEG", help="last angle (default 170)")
+    st.add_argument("--step", type=float, default=10.0, metavar="DEG", help="angle step (default 10)")
+    st.add_argument("--config", metavar="FILE.toml", help="parameters (see `fecontact config`)")
+    st.add_argument("--tasks", default="lateral,anterior,posterior", metavar="T1,T2",
+                    help="stability: Orthoload tasks (default all three)")
+    st.add_argument("--no-sensitivity", action="store_true", help="stability: skip the u and scale runs")
+    st.add_argument("--every", type=int, default=1, metavar="N", help="stability: every N-th frame (default 1)")
+    st.add_argument("--formulations", default=",".join(FORMULATIONS), metavar="A,B",
+                    help="coupling: formulations (default all)")
+    options.add_output(st)
+    st.set_defaults(run=run)
+
+
+def run(args) -> int:
+    if args.name == "stability":
+        return _stability(args)
+    from ..io.files import ensure_dir, prepare_output
+    from ..studies.sweep import sweep_angles
+
+    angles = sweep_angles(args.start, args.stop, args.step)
+    params = options.shoulder_parameters(args)
+    fe = options.fe_parameters(args)
+    if args.name == "coupling":
+        return _coupling(args, angles, params, fe)
+    from ..studies.ac_studies import deficiency_study, load_study
+
+    files = outputs.DEFICIENCY_FILES if args.name == "deficiency" else outputs.LOAD_FILES
+    out = prepare_output(args.out, files, args.force)
+    if args.name == "deficiency":
+        res = deficiency_study(angles, params, fe)
+        outputs.save_deficiency(ensure_dir(out), res)
+    else:
+        res = load_study(angles, params=params, fe=fe)
+        outputs.save_load(ensure_dir(out), res)
+    print("\n".join(res.lines))
+    print(f"written to {out}")
+    return options.EXIT_OK
+
+
+def _coupling(args, angles, params, fe) -> int:
+    from ..io.files import ensure_dir, prepare_output
+    from ..studies.stability_coupling import coupling_study
+
+    names = [n for n in args.formulations.split(",") if n]
+    bad = [n for n in names if n not in FORMULATIONS]
+    if bad or not names:
+        raise InputError("--formulations", f"{bad[0] if bad else args.formulations!r} is not one of "
+                         f"{', '.join(FORMULATIONS)}")
+    out = prepare_output(args.out, outputs.COUPLING_FILES, args.force)
+    res = coupling_study(names, angles, params, fe)
+    outputs.save_coupling(ensure_dir(out), res)
+    print("\n".join(res.lines))
+    print(f"{len(names)} formulations coupled with the AC model; written to {out}")
+    return options.EXIT_OK
+
+
+def _stability(args) -> int:
+    from ..io.files import ensure_dir, prepare_output
+    from ..shoulder3d.orthoload import TASKS
+    from ..studies.stability_study import run_study
+
+    tasks = [t for t in args.tasks.split(",") if t]
+    bad = [t for t in tasks if t not in TASKS]
+    if bad or not tasks:
+        raise InputError("--tasks", f"{bad[0] if bad else args.tasks!r} is not one of {', '.join(TASKS)}")
+    if args.every < 1:
+        raise InputError("--every", f"{args.every} not allowed: use 1 or more")
+    out = prepare_output(args.out, outputs.STABILITY_FILES, args.force)
+
+    def echo(task, label, row):
+        print(f"  {task:9s} {label:26s} RMSE {row['rmse_BW_pct']:6.1f} %BW, {row['task_s']:5.2f} s", flush=True)
+    res = run_study(tuple(tasks), not args.no_sensitivity, echo, args.every)
+    outputs.save_stability_study(ensure_dir(out), res)
+    for t, r in outputs.best_rows(res.parts["rows"], tasks).items():
+        print(f"{t}: lowest magnitude RMSE {r['rmse_BW_pct']:.1f} %BW ({r['formulation']})")
+    print(f"written to {out}")
+    return options.EXIT_OK

@@ -1,0 +1,73 @@
+"""``fecontact sweep``: a 2D model over an abduction sweep."""
+
+from __future__ import annotations
+
+import sys
+import time
+
+from ..errors import InputError
+from . import options, outputs
+
+
+def add(sub) -> None:
+    sw = sub.add_parser("sweep", help="run an abduction sweep and write table, metadata, figures",
+                        description="Run a model over total abduction angles FROM, FROM+STEP, ... "
+                        "TO (degrees, within [0, 180]) and write OUT/sweep.csv (the result-table "
+                        "columns), OUT/sweep.json (model, parameters, version, timings) and "
+                        "figures OUT/forces.png and OUT/contact_angle.png.")
+    sw.add_argument("--model", default="ac", choices=["algebraic", "bs", "ac"],
+                    help="algebraic: closed-form ball-socket; bs: finite-element "
+                    "ball-socket; ac: finite-element articular contact with the deformable "
+                    "cartilage: humeral translation, contact pressure")
+    sw.add_argument("--from", dest="start", type=float, default=0.0, metavar="DEG",
+                    help="first abduction angle (default 0)")
+    sw.add_argument("--to", dest="stop", type=float, default=180.0, metavar="DEG",
+                    help="last abduction angle (default 180)")
+    sw.add_argument("--step", type=float, default=1.0, metavar="DEG", help="angle step (default 1)")
+    sw.add_argument("--reverse", action="store_true", help="walk the same angles downwards, from TO to "
+                    "FROM (finite-element models: the path is marched backwards; rows in that order)")
+    options.add_parameter_options(sw)
+    options.add_output(sw)
+    sw.add_argument("--no-figures", action="store_true", help="write the table and metadata only")
+    sw.add_argument("--fields", action="store_true", help="finite-element models: also write ParaView "
+                    "files (OUT/fields.pvd, OUT/fields/*.vtu: deformed cartilage with displacement, "
+                    "contact pressure, von Mises and hydrostatic stress; head and muscle paths)")
+    sw.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from ..io.files import prepare_output
+    from ..io.reports import sweep_summary
+    from ..studies.sweep import run_sweep, sweep_angles
+
+    t0 = time.perf_counter()
+    angles = sweep_angles(args.start, args.stop, args.step)
+    if args.reverse:
+        angles = angles[::-1]
+    params = options.shoulder_parameters(args)
+    prepare_output(args.out, outputs.SWEEP_FILES, args.force)     # refuse before computing
+    fe = options.fe_parameters(args)
+    if args.fields and args.model == "algebraic":
+        raise InputError("--fields", "field output needs a finite-element model (--model bs or ac)")
+    res = run_sweep(args.model, params, angles, fe, progress=sys.stderr.isatty())
+    if args.fields:
+        outputs.save_fields(args.out, res)
+    res.meta["command"] = " ".join(["fecontact"] + sys.argv[1:])
+    out = outputs.save_sweep(args.out, res, figures=not args.no_figures, force=args.force)
+    print(sweep_summary(args.model, res.table() if res.columns else {}), end="")
+    print(f"written to {out} in {time.perf_counter() - t0:.2f} s")
+    return _exit_code(res, out)
+
+
+def _exit_code(res, out) -> int:
+    meta = res.meta
+    if res.success:
+        return options.EXIT_OK
+    if meta.get("only_known_limits"):
+        print(f"note: no solution at {', '.join(f'{a:g}' for a in meta['unsolved_deg'])} deg, the "
+              "model's known limits (no equilibrium in the socket at the lowest angles; slack "
+              f"muscles at 180 deg); see sweep.json: {meta['message']}", file=sys.stderr)
+        return options.EXIT_OK
+    print(f"fecontact: solver failure: {meta['message']} (the converged angles are kept "
+          f"in {out})", file=sys.stderr)
+    return options.EXIT_SOLVER

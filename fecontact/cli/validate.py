@@ -1,0 +1,31 @@
+"""``fecontact validate``: the finite-element ball-socket model against the algebraic one."""
+
+from __future__ import annotations
+
+from . import options, outputs
+
+
+def add(sub) -> None:
+    va = sub.add_parser("validate", help="BS finite-element model against the algebraic model",
+                        description="Run the ball-socket finite-element model (BS) and the "
+                        "algebraic model over 0 to 180 degrees (unloaded, 2, 5, 10 kg, SS+SC+IS "
+                        "deficient) and refine the cable chains; write OUT/validate.csv, "
+                        "validate.md, validate.json and figures, and print the largest relative "
+                        "differences (3 to 180 degrees).")
+    va.add_argument("--step", type=float, default=1.0, metavar="DEG", help="angle step (default 1)")
+    options.add_output(va, required=False, default="validation-results")
+    va.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from ..io.files import ensure_dir, prepare_output
+    from ..studies.sweep import sweep_angles
+    from ..studies.validate_bs import run_validation
+
+    angles = sweep_angles(0.0, 180.0, args.step)
+    out = prepare_output(args.out, outputs.VALIDATION_FILES, args.force)
+    res = run_validation(angles)
+    outputs.save_validation(ensure_dir(out), res)
+    print("\n".join(res.lines))
+    print(f"written to {out}")
+    return options.EXIT_OK if res.success else options.EXIT_SOLVER

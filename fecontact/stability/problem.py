@@ -1,0 +1,239 @@
+"""The recruitment problem of one frame and its building blocks, shared by every stability
+formulation: the cost, cone programs (Clarabel), the one-dimensional penalty search, and
+the constraints and penalties of the nonlinear path (SLSQP).
+
+Unknowns x = (F, m): the muscle forces F (0 <= F <= Fmax) and, optionally, one reserve
+moment m per coordinate (N m, free). Equilibrium W F + m = Q. Cost: sum (F / Fmax)^2 (the
+squared activations of Hasan et al. 2025; the same minimiser as the sum (F / PCSA)^2 of
+Terrier et al. 2010, Fmax being proportional to PCSA) + v |m|^2, plus the formulation's
+penalty. The force on the glenoid is affine in F: compression c = c0 + Cc F, shear
+v = v0 + V F.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import clarabel
+import numpy as np
+import scipy.sparse as sp
+from scipy.optimize import minimize_scalar
+
+from ..core.joint_force import glenoid_split, shear_ratio
+from .formulations import Stability, curve_tan2, direction_angle_deg, polynomial_limit
+
+
+@dataclass
+class FrameProblem:
+    """One frame: W (k, m), Q (k,), Fmax (m,), compression c0 + Cc F, shear v0 + V F
+    (V: (d, m), d = 2 in 3D, 1 in 2D)."""
+
+    W: np.ndarray
+    Q: np.ndarray
+    fmax: np.ndarray
+    c0: float
+    Cc: np.ndarray
+    v0: np.ndarray
+    V: np.ndarray
+
+    @classmethod
+    def from_reaction(cls, W, Q, fmax, r0, D, glenoid):
+        """From the reaction on the humerus r0 - F @ D (D: (m, d+1) lines of action) and the
+        glenoid frame ``glenoid`` (rows: shear axes..., outward normal)."""
+        c0, v0 = glenoid_split(r0, glenoid)
+        c_d, v_d = glenoid_split(D, glenoid)               # per muscle; the reaction is r0 - F @ D
+        return cls(np.asarray(W, float), np.asarray(Q, float), np.asarray(fmax, float), float(c0), -c_d, v0, -v_d.T)
+
+    def glenoid_force(self, F):
+        """(compression, shear) on the glenoid for muscle forces F."""
+        return self.c0 + self.Cc @ F, self.v0 + self.V @ F
+
+    @property
+    def m(self) -> int:
+        return self.W.shape[1]
+
+    @property
+    def k(self) -> int:
+        return self.W.shape[0]
+
+
+def cost(prob: FrameProblem, s: Stability):
+    """Quadratic part: 1/2 x^T P x with P diagonal; (P, number of reserves)."""
+    w = 2.0 / prob.fmax**2
+    nres = prob.k if s.reserve_weight is not None else 0
+    return np.concatenate([w, np.full(nres, 2.0 * (s.reserve_weight or 0.0))]), nres
+
+
+def muscle_cost(x, P) -> float:
+    return 0.5 * float(x @ (P * x))
+
+
+def ratio(prob: FrameProblem, x) -> float:
+    """r_sc = |v| / c of the solution x."""
+    return float(shear_ratio(*prob.glenoid_force(x[:prob.m])))
+
+
+# ---------------------------------------------------------------- convex path (Clarabel)
+
+@dataclass
+class ConeRows:
+    """What a formulation adds to the recruitment cone program, rows in the muscle forces
+    F (the reserves get zero columns): equalities ``zero_A F = zero_b`` ... in Clarabel's
+    form ``s = b - A x``: zero cone rows, non-negative rows and one second-order cone
+    (c, v / limits), whose rows are ``soc_A``, ``soc_b``."""
+
+    zero_A: list = field(default_factory=list)
+    zero_b: list = field(default_factory=list)
+    nonneg_A: list = field(default_factory=list)
+    nonneg_b: list = field(default_factory=list)
+    soc_A: list = field(default_factory=list)
+    soc_b: list = field(default_factory=list)
+
+
+def soc_rows(prob: FrameProblem, scale_v) -> ConeRows:
+    """|v / limits| <= c: the circle (one limit) or the ellipse (one per axis)."""
+    return ConeRows(soc_A=[-prob.Cc, -prob.V * scale_v[:, None]], soc_b=[[prob.c0], prob.v0 * scale_v])
+
+
+def cone_program(prob: FrameProblem, s: Stability, rows: ConeRows | None = None):
+    """min 1/2 x^T P x subject to equilibrium, 0 <= F <= Fmax and the formulation's ``rows``.
+    Returns (x or None, status, interior-point iterations)."""
+    rows = rows or ConeRows()
+    P, nres = cost(prob, s)
+    n = prob.m + nres
+
+    def pad(M):
+        M = np.atleast_2d(M)
+        return np.hstack([M, np.zeros((M.shape[0], nres))])
+
+    A = [np.hstack([prob.W, np.eye(prob.k)[:, :nres]])] + [pad(M) for M in rows.zero_A]
+    b = [prob.Q] + list(rows.zero_b)
+    cones = [clarabel.ZeroConeT(sum(np.atleast_2d(M).shape[0] for M in A))]
+    bounds = [pad(-np.eye(prob.m)), pad(np.eye(prob.m))] + [pad(M) for M in rows.nonneg_A]
+    A += bounds
+    b += [np.zeros(prob.m), prob.fmax] + list(rows.nonneg_b)
+    cones.append(clarabel.NonnegativeConeT(sum(M.shape[0] for M in bounds)))
+    if rows.soc_A:
+        soc = [pad(M) for M in rows.soc_A]
+        A += soc
+        b += list(rows.soc_b)
+        cones.append(clarabel.SecondOrderConeT(sum(M.shape[0] for M in soc)))
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.tol_gap_abs = settings.tol_gap_rel = 1e-10
+    settings.tol_feas = 1e-10
+    rhs = np.concatenate([np.atleast_1d(np.asarray(r, float)) for r in b])
+    sol = clarabel.DefaultSolver(sp.triu(sp.diags(P)).tocsc(), np.zeros(n), sp.csc_matrix(np.vstack(A)), rhs,
+                                 cones, settings).solve()
+    ok = sol.status in (clarabel.SolverStatus.Solved, clarabel.SolverStatus.AlmostSolved)
+    return (np.asarray(sol.x) if ok else None), str(sol.status), int(sol.iterations)
+
+
+def circle_program(prob: FrameProblem, s: Stability, limit: float):
+    """The cone program with r_sc <= ``limit``."""
+    return cone_program(prob, s, soc_rows(prob, np.full(prob.V.shape[0], 1.0 / limit)))
+
+
+def penalty_scan(prob: FrameProblem, s: Stability, t_lo: float, t_hi: float):
+    """min over t in [t_lo, t_hi] of [min J subject to r_sc <= t] + u t^2: the planar penalty
+    solved globally as a one-dimensional search over circle-constrained cone programs.
+    Returns (x, value, interior-point iterations)."""
+    P, _ = cost(prob, s)
+    solved: dict[float, tuple] = {}                # t -> (value, x): every cone program once
+    calls = 0
+
+    def g(t):
+        nonlocal calls
+        t = float(t)
+        if t not in solved:
+            x, _, it = circle_program(prob, s, max(t, 1e-9))
+            calls += it
+            solved[t] = (np.inf, None) if x is None else (muscle_cost(x, P) + s.u * t * t, x)
+        return solved[t][0]
+
+    grid = np.linspace(t_lo, t_hi, 13)
+    vals = [g(t) for t in grid]
+    j = int(np.argmin(vals))
+    lo, hi = grid[max(j - 1, 0)], grid[min(j + 1, len(grid) - 1)]
+    res = minimize_scalar(g, bounds=(lo, hi), method="bounded", options={"xatol": 1e-7})
+    t_best = float(res.x) if res.fun <= vals[j] else float(grid[j])
+    g(t_best)                                      # already solved: a look-up
+    val, x = solved[t_best]
+    return x, val, calls
+
+
+# ---------------------------------------------------------------- nonlinear path (SLSQP)
+
+class Lifted:
+    """The glenoid force of a vector of unknowns x = (F, m) and gradients lifted to x."""
+
+    def __init__(self, prob: FrameProblem, nres: int):
+        self.prob, self.nres = prob, nres
+
+    def cv(self, x):
+        return self.prob.glenoid_force(x[:self.prob.m])
+
+    def lift(self, gc, gv):
+        """Gradient in x from gradients in c (scalar) and v (d,)."""
+        return np.concatenate([gc * self.prob.Cc + gv @ self.prob.V, np.zeros(self.nres)])
+
+
+def planar_penalty(q, c, v, s: Stability):
+    """r_sc^2 = q and its gradient in (c, v) (times u by the caller)."""
+    return q, -2 * q / c, 2 * v / (c * c)
+
+
+def curve_penalty(q, c, v, s: Stability):
+    """tan^2(alpha) of the curve penalty (Hasan et al. 2025, Eqs. 16-17) and its gradient."""
+    t2, gr = curve_tan2(np.sqrt(q), s)              # gr: d(tan^2)/dr / r
+    return t2, -gr * q / c, gr * v / (c * c)
+
+
+def point_constraint(L: Lifted, s: Stability):
+    """v = 0: the force through the cavity centre (an equality, scale: the force)."""
+    V, nres = L.prob.V, L.nres
+    return ({"type": "eq", "fun": lambda x: L.cv(x)[1],
+             "jac": lambda x: np.hstack([V, np.zeros((V.shape[0], nres))])}, "force")
+
+
+def circle_constraint(L: Lifted, s: Stability, sign: float = 1.0):
+    """sign (lim^2 c^2 - |v|^2) >= 0: inside (sign 1) or outside (sign -1) the circle."""
+    lim = s.circle_limit * s.scale
+
+    def f_circ(x):
+        c, v = L.cv(x)
+        return np.atleast_1d(sign * (lim * lim * c * c - v @ v))
+
+    def j_circ(x):
+        c, v = L.cv(x)
+        return sign * L.lift(2 * lim * lim * c, -2 * v)[None]
+    return {"type": "ineq", "fun": f_circ, "jac": j_circ}, "force^2"
+
+
+def ellipse_constraint(L: Lifted, s: Stability):
+    """c^2 - sum (v_i / a_i)^2 >= 0 with the ellipse's semi-axes a (superior, anterior)."""
+    ax = np.array([s.ellipse_si, s.ellipse_ap])[:L.prob.V.shape[0]] * s.scale
+
+    def f_ell(x):
+        c, v = L.cv(x)
+        return np.atleast_1d(c * c - ((v / ax) ** 2).sum())
+
+    return ({"type": "ineq", "fun": f_ell, "jac": lambda x: L.lift(2 * L.cv(x)[0], -2 * L.cv(x)[1] / ax**2)[None]},
+            "force^2")
+
+
+def polynomial_constraint(L: Lifted, s: Stability):
+    """L(beta)^2 c^2 - |v|^2 >= 0 with the polynomial limit along the direction of v."""
+    def f_pol(x):
+        c, v = L.cv(x)
+        lim = polynomial_limit(direction_angle_deg(v))[0] * s.scale
+        return np.atleast_1d(lim * lim * c * c - v @ v)
+
+    def j_pol(x):
+        c, v = L.cv(x)
+        lim, dlim = polynomial_limit(direction_angle_deg(v))
+        lim, dlim = lim * s.scale, dlim * s.scale * 180.0 / np.pi     # per radian
+        n2 = v @ v
+        dbeta = np.array([-v[1], v[0]]) / n2 if len(v) > 1 and n2 > 0 else np.zeros_like(v)
+        return L.lift(2 * lim * lim * c, 2 * lim * dlim * c * c * dbeta - 2 * v)[None]
+    return {"type": "ineq", "fun": f_pol, "jac": j_pol}, "force^2"
