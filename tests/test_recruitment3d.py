@@ -60,7 +60,7 @@ def test_null_space_qp_matches_a_direct_qp_and_the_arm_is_in_equilibrium():
     for k in range(1, len(motion.t)):
         q, qd, qdd = motion.q[k], motion.qdot[k], motion.qddot[k]
         fr = recruit(P3, q, qd, qdd)
-        assert fr.status == "ok"
+        assert fr.success and fr.message == "ok"
         ref = direct_qp(P3, q, qd, qdd)
         assert np.allclose(fr.forces, ref, rtol=1e-6, atol=1e-6 * P3.fmax.max())
         assert np.all(fr.forces >= -1e-6) and np.all(fr.forces <= P3.fmax + 1e-6)
@@ -156,13 +156,13 @@ def test_conjunct_rotation_beyond_125_degrees_is_reported_as_geometrically_infea
     gaps = np.diff(np.concatenate([ang, ang[:1] + 2 * np.pi]))
     assert np.degrees(gaps.max()) > 180.0
     fr = recruit(P3, q, np.zeros(3), np.zeros(3))
-    assert "no non-negative combination" in fr.status and np.all(np.isnan(fr.forces))
+    assert not fr.success and "no non-negative combination" in fr.message and np.all(np.isnan(fr.forces))
     # below the limit the same movement is feasible and the gap is under 180 degrees
     q = np.radians([0.0, -110.0, -27.5])
     _, W = moment_arms(P3, q)
     ang = np.sort(np.arctan2(W[2], W[0]))
     assert np.degrees(np.diff(np.concatenate([ang, ang[:1] + 2 * np.pi])).max()) < 180.0
-    assert recruit(P3, q, np.zeros(3), np.zeros(3)).status == "ok"
+    assert recruit(P3, q, np.zeros(3), np.zeros(3)).success
 
 
 def test_vectorised_motion_equals_frame_by_frame():
@@ -170,7 +170,7 @@ def test_vectorised_motion_equals_frame_by_frame():
     t = run_motion(P3, motion).table()
     for k in range(0, len(motion.t), 5):
         fr = recruit(P3, motion.q[k], motion.qdot[k], motion.qddot[k])
-        if fr.status == "ok":
+        if fr.success:
             assert np.allclose(fr.forces, [t[f"F_{m}_N"][k] for m in ("MD", "AD", "PD", "SS", "SC", "IS")], atol=1e-9)
             assert np.allclose(fr.reaction, [t["R_x_N"][k], t["R_y_N"][k], t["R_z_N"][k]], atol=1e-9)
 

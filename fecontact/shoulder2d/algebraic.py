@@ -16,6 +16,7 @@ from ..core.geometry import cross
 from ..core.joint_force import gh_columns
 from ..core.muscles import MUSCLES
 from ..errors import InputError, SolverError
+from ..result import Result
 from .loads import external_loads
 from .muscle_lines import MuscleLines, muscle_lines
 from .parameters import ShoulderParameters
@@ -23,8 +24,8 @@ from .parameters import ShoulderParameters
 ANGLE_RANGE_DEG = (0.0, 180.0)
 
 
-@dataclass
-class AlgebraicResult:
+@dataclass(kw_only=True)
+class AlgebraicResult(Result):
     """Solution at every requested angle (axis 0). ``muscle_forces`` (n, 6) in MUSCLES
     order; ``F_GH`` (n, 2) is the force of the glenoid on the humerus; ``lines`` holds the
     muscle geometry (points, directions, moment arms, wrap states); ``loads`` the external
@@ -38,7 +39,6 @@ class AlgebraicResult:
     lines: MuscleLines
     loads: list = field(repr=False)
     body_weight_N: float = 750.0
-    success: bool = True
     message: str = "solved"
 
     @property
@@ -101,5 +101,5 @@ def solve_algebraic(params: ShoulderParameters, alpha_deg) -> AlgebraicResult:
         f_md = np.where(needed, -m_ext / m_muscles, 0.0)
     forces = f_md[:, None] * r[None, :]
     f_gh = -((forces[..., None] * lines.direction).sum(axis=1) + sum(f for _, f in loads))
-    return AlgebraicResult(alpha, gh_deg, st_deg, forces, f_gh, lines, loads,
-                           params.body_weight_N)
+    return AlgebraicResult(alpha_deg=alpha, alpha_gh_deg=gh_deg, alpha_st_deg=st_deg, muscle_forces=forces,
+                           F_GH=f_gh, lines=lines, loads=loads, body_weight_N=params.body_weight_N)

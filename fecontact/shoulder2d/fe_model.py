@@ -178,40 +178,12 @@ class ShoulderFE:
         every converged angle is kept."""
         t0 = time.perf_counter()
         self.no_equilibrium_below = None
-        order = np.argsort(alpha_deg, kind="stable")
-        sorted_a = alpha_deg[order]
+        sorted_a = alpha_deg[np.argsort(alpha_deg, kind="stable")]
         above = sorted_a[sorted_a >= SEED_MIN_DEG]
         seed = float(above[0]) if above.size else float(sorted_a[-1])
-        pinned = System(self.dofmap, self.pointset, self.system.components,
-                        fixed=np.concatenate([self.system.fixed, self.humerus[:2]]), weights=self.system.weights)
-        pre = self._march_sweep(np.array([seed]), pinned, self.u0, 0.0, check=False)
-        if not pre.success:
-            return _fe_sweep([], False, f"the ball-socket start at {seed:g} deg failed: {pre.message}",
-                           seed, pre.nit, time.perf_counter() - t0)
-        u = pre.states[-1].copy()
-        f_gh = pinned.residual(u, self.step(seed))[self.humerus[:2]]      # the pin's reaction
-        # release: a spring holds the head at the pin while the contact takes over: move the
-        # head against F_GH just past its nearest articular node, then soften the spring
-        st = self.system.state(u, self.step(seed))
-        d = -np.asarray(f_gh) / np.linalg.norm(f_gh)
-        gaps = self.cartilage.contact.gaps(st)
-        anchor = self.pointset.positions(u)
-        u[self.humerus[:2]] += d * (max(gaps.min(), 0.0) + 1e-6)
-        base = self.step(seed)
-        # the contact is taking over from the spring: a careful line search, more patience
-        opts = NewtonOptions(atol=self.fe.newton_atol_N, max_iter=max(60, self.fe.newton_max_iter),
-                             accept_growth=10.0, stall_iterations=30)
-        its = pre.nit
-        for k in RELEASE_STIFFNESS_N_PER_MM:
-            step = FEStep(base.alpha_deg, base.alpha_gh, base.alpha_st, release_anchor=anchor,
-                          release_N_per_mm=k)
-            res = newton(self.system, u, step, opts)
-            its += res.nit
-            if not res.success:
-                return _fe_sweep([], False, f"releasing the head into contact at {seed:g} deg failed "
-                               f"(holding spring {k:g} N/mm): {res.message}", seed, its,
-                               time.perf_counter() - t0)
-            u = res.x
+        u, its, failure = self._seat_head(seed)
+        if failure:
+            return _fe_sweep([], False, failure, seed, its, time.perf_counter() - t0)
         up = self._march_sweep(sorted_a[sorted_a >= seed], self.system, u, seed)
         rows, states, its = list(up.rows), list(up.states), its + up.nit
         success, failed = up.success, up.failed_at
@@ -219,9 +191,7 @@ class ShoulderFE:
         below = sorted_a[sorted_a < seed][::-1]
         if below.size and up.rows:
             down = self._march_sweep(below, self.system, up.states[0], seed)
-            rows += down.rows
-            states += down.states
-            its += down.nit
+            rows, states, its = rows + down.rows, states + down.states, its + down.nit
             if not down.success:
                 success, failed = False, down.failed_at if failed is None else failed
                 lowest = down.rows[-1]["alpha_deg"] if down.rows else seed
@@ -234,7 +204,37 @@ class ShoulderFE:
         ranked = sorted(zip(rows, states), key=lambda rs: pos.get(float(rs[0]["alpha_deg"]), 0))
         rows, states = [r for r, _ in ranked], [s for _, s in ranked]
         return _fe_sweep(rows, success, "; ".join(messages) if not success else "all targets converged",
-                       failed, its, time.perf_counter() - t0, states)
+                         failed, its, time.perf_counter() - t0, states)
+
+    def _seat_head(self, seed: float):
+        """Solve the ball-socket model up to ``seed`` deg, then release the head into
+        contact: a spring holds it at the pin while the contact takes over (the head is
+        moved against F_GH just past its nearest articular node, then the spring softens).
+        Returns (state, Newton iterations, None) or (None, iterations, why it failed)."""
+        pinned = System(self.dofmap, self.pointset, self.system.components,
+                        fixed=np.concatenate([self.system.fixed, self.humerus[:2]]), weights=self.system.weights)
+        pre = self._march_sweep(np.array([seed]), pinned, self.u0, 0.0, check=False)
+        if not pre.success:
+            return None, pre.nit, f"the ball-socket start at {seed:g} deg failed: {pre.message}"
+        u = pre.states[-1].copy()
+        base = self.step(seed)
+        f_gh = pinned.residual(u, base)[self.humerus[:2]]      # the pin's reaction
+        gaps = self.cartilage.contact.gaps(self.system.state(u, base))
+        anchor = self.pointset.positions(u)
+        u[self.humerus[:2]] += -np.asarray(f_gh) / np.linalg.norm(f_gh) * (max(gaps.min(), 0.0) + 1e-6)
+        # the contact is taking over from the spring: a careful line search, more patience
+        opts = NewtonOptions(atol=self.fe.newton_atol_N, max_iter=max(60, self.fe.newton_max_iter),
+                             accept_growth=10.0, stall_iterations=30)
+        its = pre.nit
+        for k in RELEASE_STIFFNESS_N_PER_MM:
+            step = FEStep(base.alpha_deg, base.alpha_gh, base.alpha_st, release_anchor=anchor, release_N_per_mm=k)
+            res = newton(self.system, u, step, opts)
+            its += res.nit
+            if not res.success:
+                return None, its, (f"releasing the head into contact at {seed:g} deg failed "
+                                   f"(holding spring {k:g} N/mm): {res.message}")
+            u = res.x
+        return u, its, None
 
     def check(self, u, alpha_deg) -> str | None:
         """Why a converged state is not an equilibrium in the socket (None if it is)."""

@@ -50,10 +50,10 @@ def run_motion(p: Shoulder3DParameters, motion: Motion) -> StudyResult:
     forces = np.array([f.forces for f in frames])
     reaction = np.array([f.reaction for f in frames])
     table = motion_columns(p, motion, s, forces, reaction)
-    table["status_ok"] = np.array([float(f.status == "ok") for f in frames])
+    table["status_ok"] = np.array([float(f.success) for f in frames])
     table["bounded_qp"] = np.array([float(f.bounded) for f in frames])
     table["solve_ms"] = np.array([1e3 * f.solve_s for f in frames])
-    infeasible = [(float(motion.t[k]), f.status) for k, f in enumerate(frames) if f.status != "ok"]
+    infeasible = [(float(motion.t[k]), f.message) for k, f in enumerate(frames) if not f.success]
     wall = time.perf_counter() - t0
     meta = {"motion": motion.name, "frames": len(motion.t), "infeasible_frames": infeasible, "wall_s": wall}
     message = "every frame solved" if not infeasible else f"{len(infeasible)} infeasible frames"

@@ -25,6 +25,7 @@ import scipy.sparse as sp
 from scipy.optimize import linprog
 
 from ..core.muscles import MUSCLES
+from ..result import Result
 from .kinematics import generalized_force, jacobian, point_acceleration, rotation, scapula_rotation
 from .parameters import Shoulder3DParameters
 from .wrapping import sphere_wrap
@@ -102,10 +103,11 @@ def muscle_geometry(p: Shoulder3DParameters, q):
     return s.points[0], s.directions[0], s.wrapped[0]
 
 
-@dataclass
-class Frame:
+@dataclass(kw_only=True)
+class Frame(Result):
+    """One frame: ``success`` and ``message`` ('ok', or why the frame has no solution)."""
+
     forces: np.ndarray          # N, MUSCLES order
-    status: str                 # 'ok', or why the frame has no solution
     solve_s: float
     reaction: np.ndarray        # N, world: the force of the glenoid on the humerus
     Q: np.ndarray               # N m
@@ -147,7 +149,8 @@ def recruit_state(p: Shoulder3DParameters, s: ArmState, k: int) -> Frame:
     t0 = time.perf_counter()
     forces, status, bounded = null_space_recruitment(s.W[k], s.Q[k], p.pcsa, p.fmax)
     reaction = s.rest_reaction[k] - forces @ s.directions[k] if status == "ok" else np.full(3, np.nan)
-    return Frame(forces, status, time.perf_counter() - t0, reaction, s.Q[k], s.W[k], bounded)
+    return Frame(success=status == "ok", message=status, forces=forces, solve_s=time.perf_counter() - t0,
+                 reaction=reaction, Q=s.Q[k], W=s.W[k], bounded=bounded)
 
 
 def recruit(p: Shoulder3DParameters, q, qdot, qddot) -> Frame:
