@@ -4,6 +4,7 @@ or the layers before it, and the model families do not import from each other.""
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import fecontact
@@ -94,3 +95,41 @@ def test_the_checker_catches_violations(tmp_path):
     assert violations("fe", {"shoulder2d", "core"}) == ["imports fecontact.shoulder2d, a later layer"]
     assert violations("stability", {"shoulder3d"}) == ["imports the family fecontact.shoulder3d"]
     assert violations("cli", {"io", "plotting", "studies", "fe"}) == []
+
+
+FORBIDDEN = re.compile(r"seed ?0\d\d|\bS[1-5]\b|SPEC section|shared/SPEC|\b00[0-2]_[0-9a-f]{16}")
+
+
+def test_papers_cited_by_author_and_year():
+    """No file name of ours, internal model label or spec section in the package, its data
+    notes, or the help of any command: users do not have those files."""
+    import contextlib
+    import io
+
+    from fecontact.cli.main import COMMANDS, build_parser
+
+    texts = {str(p.relative_to(PACKAGE)): p.read_text() for p in PACKAGE.rglob("*")
+             if p.suffix in (".py", ".md") and "__pycache__" not in p.parts}
+    parser = build_parser()
+    for command in [[]] + [[c.__name__.rsplit(".", 1)[1]] for c in COMMANDS]:
+        buf = io.StringIO()
+        with contextlib.redirect_stdout(buf), contextlib.suppress(SystemExit):
+            parser.parse_args(command + ["--help"])
+        texts[f"fecontact {' '.join(command)} --help"] = buf.getvalue()
+    found = {name: FORBIDDEN.findall(text) for name, text in texts.items()}
+    assert not {k: v for k, v in found.items() if v}
+    assert "usage: fecontact sweep" in texts["fecontact sweep --help"]      # the help was read
+
+
+MAX_FUNCTION_LINES = 60
+
+
+def test_functions_are_small():
+    long = []
+    for path in modules():
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                n = node.end_lineno - node.lineno + 1
+                if n > MAX_FUNCTION_LINES:
+                    long.append(f"{path.relative_to(PACKAGE)}:{node.lineno} {node.name} ({n} lines)")
+    assert not long, long

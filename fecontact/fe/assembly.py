@@ -16,7 +16,14 @@ from .points import PointSet
 
 
 class DofMap:
-    """Named contiguous blocks of the unknown vector."""
+    """Named contiguous blocks of the unknown vector.
+
+    Examples
+    --------
+    >>> dm = DofMap()
+    >>> dm.add("humerus", 3).tolist(), dm.add("lambda", 2).tolist(), dm.size, dm.owner(4)
+    ([0, 1, 2], [3, 4], 5, 'lambda[1]')
+    """
 
     def __init__(self):
         self.blocks: dict[str, np.ndarray] = {}
@@ -70,6 +77,20 @@ class TripletAssembler:
 class System:
     """The coupled problem: R(u) = sum of component residuals, K = dR/du.
 
+    Examples
+    --------
+    One free node on a spring of 2 N/mm to the origin, pulled by 1 N: R = 2 x - 1.
+
+    >>> import numpy as np
+    >>> from fecontact.fe.loads import GroundSpring, PointLoad
+    >>> from fecontact.fe.points import PointSet
+    >>> dm, ps = DofMap(), PointSet()
+    >>> d = dm.add("node", 2); p = ps.add_node((0.0, 0.0), d[0], d[1])
+    >>> system = System(dm, ps, [GroundSpring([p], [[0.0, 0.0]], 2.0), PointLoad([p], lambda s: [[1.0, 0.0]])])
+    >>> r, k = system.assemble(np.zeros(2), None)
+    >>> r.tolist(), k.toarray().tolist()
+    ([-1.0, 0.0], [[2.0, 0.0], [0.0, 2.0]])
+
     ``fixed``: DOFs prescribed by Dirichlet conditions (their values live in u);
     ``weights``: per-DOF factors that make residual entries comparable to forces (N) in the
     convergence test (e.g. 1/length for moment rows).
@@ -77,7 +98,7 @@ class System:
 
     def __init__(self, dofmap: DofMap, points: PointSet, components: list[Component], fixed=(), weights=None):
         self.dofmap = dofmap
-        self.points = points.freeze() if points.X0 is None else points
+        self.points = points if points.frozen else points.freeze()
         self.components = list(components)
         self.n = dofmap.size
         self.fixed = np.unique(np.asarray(fixed, dtype=np.int64))

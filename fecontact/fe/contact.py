@@ -21,6 +21,39 @@ from .contribution import PointTerms
 
 
 class CircleContact:
+    """Points ``pts`` against the circle of radius ``radius`` centred on point ``centre``,
+    one multiplier (global DOF) per point.
+
+    Parameters
+    ----------
+    pts : array_like of int
+        Contact points.
+    centre : int
+        The point at the circle's centre (fixed, free or riding on a rigid body).
+    radius : float
+        R (mm).
+    multipliers : array_like of int
+        Global DOFs of the normal forces lambda (N), one per point.
+    complementarity_scale : float
+        k (N/mm) of the complementarity function.
+    gap_tolerance : float
+        Points this close to the circle count as touching (mm).
+
+    Examples
+    --------
+    A point 0.1 mm inside a unit circle with lambda = 5 N: its row enforces k g = 0
+    (active), and the circle pushes it outwards:
+
+    >>> import numpy as np
+    >>> from fecontact.fe.points import PointSet
+    >>> from fecontact.fe.contribution import State
+    >>> ps = PointSet(); c = ps.add_fixed((0.0, 0.0)); p = ps.add_fixed((0.9, 0.0)); _ = ps.freeze()
+    >>> con = CircleContact([p], c, 1.0, [0], complementarity_scale=10.0)
+    >>> st = State(np.array([5.0]), ps.positions(np.zeros(1)), None)
+    >>> con.active(st).tolist(), np.round(con.terms(st).scalar_res, 12).tolist(), con.forces(st).tolist()
+    ([True], [-1.0], [[5.0, 0.0]])
+    """
+
     def __init__(self, pts, centre: int, radius: float, multipliers, complementarity_scale: float = 1.0,
                  gap_tolerance: float = 1e-8):
         self.pts = np.asarray(pts, dtype=np.int64).ravel()

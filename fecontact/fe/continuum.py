@@ -23,6 +23,44 @@ from .materials import NeoHookean, det2, inv_t2
 
 
 class HyperelasticContinuum:
+    """The continuum on a scikit-fem quadrilateral mesh.
+
+    Parameters
+    ----------
+    mesh : skfem.Mesh
+        The reference configuration (mm).
+    material : NeoHookean
+        The material (MPa).
+    thickness : float
+        Out-of-plane thickness (mm): forces are in N.
+    offset : int
+        Global index of its first unknown (or let ``DofMap.claim`` place it).
+    element : skfem element, optional
+        The scalar element of each displacement component (default Q1).
+    intorder : int, optional
+        Quadrature order (default: scikit-fem's for the element).
+    mean_dilatation : bool
+        One dilatation per element (Q1/P0) instead of full integration.
+
+    Examples
+    --------
+    A homogeneous stretch of one element: the internal forces balance (sum zero) and the
+    Jacobian matches finite differences:
+
+    >>> import numpy as np
+    >>> from skfem import MeshQuad
+    >>> from fecontact.fe.assembly import DofMap, System
+    >>> from fecontact.fe.fdcheck import jacobian_error
+    >>> from fecontact.fe.materials import NeoHookean
+    >>> from fecontact.fe.points import PointSet
+    >>> cont = HyperelasticContinuum(MeshQuad(), NeoHookean())
+    >>> dm = DofMap(); _ = dm.claim("u", cont)
+    >>> u = np.zeros(dm.size); u[cont.node_dofs(np.arange(4))[:, 0]] = 0.1 * MeshQuad().p[0]
+    >>> t = cont.terms(System(dm, PointSet(), [cont]).state(u, None))
+    >>> abs(float(t.res.sum())) < 1e-12, jacobian_error(System(dm, PointSet(), [cont]), u, None) < 1e-7
+    (True, True)
+    """
+
     def __init__(self, mesh, material: NeoHookean, thickness: float = 1.0, offset: int = 0,
                  element=None, intorder: int | None = None, mean_dilatation: bool = True):
         self.mesh, self.material, self.thickness = mesh, material, float(thickness)

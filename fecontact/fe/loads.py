@@ -8,6 +8,7 @@ reported so that its smallness can be checked)."""
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -16,7 +17,20 @@ from .contribution import PointTerms
 
 
 class PointLoad:
-    def __init__(self, pts, force: Callable[[object], np.ndarray]):
+    """Prescribed forces ``force(step)`` (m, 2) in N on the points ``pts``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fecontact.fe.points import PointSet
+    >>> from fecontact.fe.contribution import State
+    >>> ps = PointSet(); a = ps.add_fixed((1.0, 0.0)); _ = ps.freeze()
+    >>> load = PointLoad([a], lambda step: [[0.0, -step]])
+    >>> load.terms(State(np.zeros(0), ps.positions(np.zeros(0)), 7.0)).force.tolist()   # R = -F
+    [[-0.0, 7.0]]
+    """
+
+    def __init__(self, pts, force: Callable[[Any], Any]):
         self.pts = np.asarray(pts, dtype=np.int64).ravel()
         self.force = force
 
@@ -26,6 +40,17 @@ class PointLoad:
 
 
 class GroundSpring:
+    """Springs of ``stiffness`` N/mm from the points ``pts`` to fixed ``anchors`` (m, 2).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fecontact.fe.points import PointSet
+    >>> ps = PointSet(); a = ps.add_fixed((1.0, 0.5)); _ = ps.freeze()
+    >>> GroundSpring([a], [[1.0, 0.0]], 2.0).forces(ps.positions(np.zeros(0))).tolist()
+    [[0.0, 1.0]]
+    """
+
     def __init__(self, pts, anchors, stiffness: float):
         self.pts = np.asarray(pts, dtype=np.int64).ravel()
         self.anchors = np.asarray(anchors, dtype=float).reshape(len(self.pts), 2)
@@ -46,7 +71,24 @@ class AdaptiveStabilization:
     and ``step.anchor``, the last converged (or predicted) state.
     The driver switches them on only to retry a step that failed where cables carry no
     tension (as at 180 degrees); anchored at the last converged state, their force at the
-    new solution is the stiffness times the small motion of one increment (reported)."""
+    new solution is the stiffness times the small motion of one increment (reported).
+
+    Examples
+    --------
+    Off while the step has no anchor; on, a spring to the anchored positions:
+
+    >>> import numpy as np
+    >>> from types import SimpleNamespace
+    >>> from fecontact.fe.points import PointSet
+    >>> from fecontact.fe.contribution import State
+    >>> ps = PointSet(); a = ps.add_fixed((1.0, 0.0)); _ = ps.freeze()
+    >>> x = ps.positions(np.zeros(0))
+    >>> springs = AdaptiveStabilization([a])
+    >>> off = SimpleNamespace(anchor=None, stabilization_N_per_mm=3.0)
+    >>> on = SimpleNamespace(anchor=x - [0.0, 0.1], stabilization_N_per_mm=3.0)
+    >>> springs.forces(State(None, x, off)).tolist(), np.round(springs.forces(State(None, x, on)), 12).tolist()
+    ([[0.0, 0.0]], [[0.0, 0.3]])
+    """
 
     def __init__(self, pts, anchor_attr: str = "anchor", k_attr: str = "stabilization_N_per_mm"):
         self.pts = np.asarray(pts, dtype=np.int64).ravel()

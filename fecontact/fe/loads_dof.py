@@ -8,7 +8,15 @@ from .contribution import DofTerms
 
 
 class NodalForces:
-    """R -= factor(step) * f on ``dofs``."""
+    """R -= factor(step) * f on ``dofs`` (a load factor times fixed nodal forces, N).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fecontact.fe.contribution import State
+    >>> NodalForces([0, 1], [2.0, -1.0]).terms(State(np.zeros(2), np.zeros((0, 2)), 0.5)).res.tolist()
+    [-1.0, 0.5]
+    """
 
     def __init__(self, dofs, forces, factor=lambda step: float(step)):
         self.dofs = np.asarray(dofs, dtype=np.int64).ravel()

@@ -24,6 +24,28 @@ def inv_t2(F):
 
 @dataclass(frozen=True)
 class NeoHookean:
+    """Plane-strain neo-Hookean material.
+
+    Parameters
+    ----------
+    c10 : float
+        C10 (MPa); the small-strain shear modulus is 2 C10.
+    bulk_modulus : float
+        K (MPa).
+
+    Examples
+    --------
+    Under a rigid rotation the stress is zero, and nu follows from C10 and K:
+
+    >>> import numpy as np
+    >>> m = NeoHookean(1.8, 34.8)
+    >>> c, s = np.cos(0.3), np.sin(0.3)
+    >>> float(np.abs(m.iso_stress(np.array([[c, -s], [s, c]]))).max()) < 1e-14
+    True
+    >>> round(m.poisson, 4), round(NeoHookean.from_poisson(1.8, 0.45).bulk_modulus, 2)
+    (0.45, 34.8)
+    """
+
     c10: float = 1.8
     bulk_modulus: float = 34.8
 

@@ -16,17 +16,39 @@ NO_DOF = -1
 
 
 class PointSet:
-    """A growing table of points; ``freeze()`` turns it into arrays."""
+    """A growing table of points; ``freeze()`` turns it into arrays.
+
+    Examples
+    --------
+    A point 10 mm right of a rigid body's reference node, the body turned by 90 degrees:
+
+    >>> import numpy as np
+    >>> ps = PointSet()
+    >>> p = ps.add_rigid((10.0, 0.0), (0.0, 0.0), (0, 1, 2))
+    >>> n = ps.add_node((5.0, 5.0), 3, 4)
+    >>> _ = ps.freeze()
+    >>> u = np.array([0.0, 0.0, np.pi / 2, 1.0, -1.0])
+    >>> np.round(ps.positions(u), 12).tolist()
+    [[0.0, 10.0], [6.0, 4.0]]
+    >>> np.round(ps.jacobians(u)[0], 12).tolist()      # dx/d(cx, cy, theta)
+    [[1.0, 0.0, -10.0], [0.0, 1.0, 0.0]]
+    """
+
+    X0: np.ndarray
+    dofs: np.ndarray
+    offset: np.ndarray
 
     def __init__(self):
-        self._x0, self._dofs, self._s = [], [], []
-        self.X0 = self.dofs = self.offset = None
+        self._x0: list[np.ndarray] = []
+        self._dofs: list[tuple[int, ...]] = []
+        self._s: list[np.ndarray] = []
+        self.frozen = False
 
     def __len__(self):
         return len(self._x0)
 
     def _add(self, x0, dofs, s) -> int:
-        if self.X0 is not None:
+        if self.frozen:
             raise RuntimeError("the point set is frozen")
         self._x0.append(np.asarray(x0, dtype=float).reshape(2))
         self._dofs.append(tuple(int(d) for d in dofs))
@@ -48,6 +70,7 @@ class PointSet:
         self.X0 = np.array(self._x0).reshape(-1, 2)
         self.dofs = np.array(self._dofs, dtype=np.int64).reshape(-1, 3)
         self.offset = np.array(self._s).reshape(-1, 2)
+        self.frozen = True
         return self
 
     # -- kinematics ---------------------------------------------------------------------

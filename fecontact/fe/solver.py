@@ -59,11 +59,31 @@ def _newton_result(x, success: bool, message: str, nit: int, residuals=(), incre
 def newton(system, u0, step, options: NewtonOptions | None = None,
            hooks: Callable[[np.ndarray], np.ndarray] | None = None) -> NewtonResult:
     """Solve ``system`` (see assembly.System) at load ``step`` from ``u0``; the fixed DOFs
-    keep their values from ``u0``. ``hooks(u)`` may project a trial state (unused here)."""
+    keep their values from ``u0``. ``hooks(u)`` may project a trial state (unused here).
+
+    Examples
+    --------
+    A truss of EA 100 N and length 1 mm, pulled by 5 N, stretches by 5 % (one Newton step
+    to round-off for the linear axial law along its axis, a few for the geometry):
+
+    >>> import numpy as np
+    >>> from fecontact.fe.assembly import DofMap, System
+    >>> from fecontact.fe.loads import PointLoad
+    >>> from fecontact.fe.points import PointSet
+    >>> from fecontact.fe.truss import Truss
+    >>> dm, ps = DofMap(), PointSet()
+    >>> d = dm.add("tip", 2)
+    >>> a, b = ps.add_fixed((0.0, 0.0)), ps.add_node((1.0, 0.0), d[0], d[1])
+    >>> bar = System(dm, ps, [Truss([a], [b], 1.0, 100.0), PointLoad([b], lambda s: [[5.0, 0.0]])], fixed=[d[1]])
+    >>> res = newton(bar, np.zeros(2), None)
+    >>> res.success, round(float(res.x[0]), 12), res.nit
+    (True, 0.05, 1)
+    """
     opt = options or NewtonOptions()
     u = np.array(u0, dtype=float)
     free, w = system.free, system.weights[system.free]
-    hist, incs = [], []
+    hist: list[float] = []
+    incs: list[float] = []
     r, k = system.assemble(u, step)
     norm = float(np.max(np.abs(w * r[free]))) if free.size else 0.0
     hist.append(norm)
@@ -176,7 +196,7 @@ class LoadPath:
         The load of the initial state (default: the first target, solved first).
     """
 
-    targets: Sequence[float]
+    targets: Sequence[float] | np.ndarray
     step: Callable[[float], Any] = _identity
     prescribe: Callable[[np.ndarray, float], np.ndarray] = _keep
     check: Callable[[np.ndarray, float], str | None] | None = None
@@ -190,7 +210,23 @@ def march(system, path: LoadPath, u0, newton_options: NewtonOptions | None = Non
     """Walk the load parameter through ``path.targets`` from the state ``u0`` at
     ``path.start``: predict, solve, cut the increment back on failure and grow it after
     easy steps; ``on_step`` sees each converged target. On final failure it says where and
-    why, keeping every converged target."""
+    why, keeping every converged target.
+
+    Examples
+    --------
+    A linear spring of 2 N/mm under a load factor t of 1 N: x = t / 2 at each target.
+
+    >>> import numpy as np
+    >>> from fecontact.fe.assembly import DofMap, System
+    >>> from fecontact.fe.loads import GroundSpring, PointLoad
+    >>> from fecontact.fe.points import PointSet
+    >>> dm, ps = DofMap(), PointSet()
+    >>> d = dm.add("node", 2); p = ps.add_node((0.0, 0.0), d[0], d[1])
+    >>> spring = System(dm, ps, [GroundSpring([p], [[0.0, 0.0]], 2.0), PointLoad([p], lambda t: [[t, 0.0]])])
+    >>> res = march(spring, LoadPath([0.5, 1.0, 2.0], start=0.0), np.zeros(2))
+    >>> res.success, [round(float(s.x[0]), 12) for s in res.steps]
+    (True, [0.25, 0.5, 1.0])
+    """
     opt = options or MarchOptions()
     targets = [float(t) for t in path.targets]
     steps: list[StepRecord] = []

@@ -40,10 +40,12 @@ def bodies_vtu(model, u, alpha_deg, path) -> None:
     cell field 'muscle' (index in MUSCLES, -1 for the head)."""
     st = model.system.state(u, model.step(alpha_deg))
     x = st.x
-    pts, lines, tag = [], [], []
+    pts: list[np.ndarray] = []
+    lines: list[list[int]] = []
+    tag: list[int] = []
 
     def polyline(p, label):
-        start = sum(len(q) for q in pts)
+        start = int(sum(len(q) for q in pts))
         pts.append(np.asarray(p))
         lines.extend([[start + k, start + k + 1] for k in range(len(p) - 1)])
         tag.extend([label] * (len(p) - 1))

@@ -72,7 +72,7 @@ def write_table(path, table: dict, columns) -> None:
 def read_table(path) -> dict[str, np.ndarray]:
     """Read a table written by :func:`write_table` back into float columns."""
     data = np.genfromtxt(path, delimiter=",", names=True, dtype=float, ndmin=1)
-    return {name: np.asarray(data[name]) for name in data.dtype.names}
+    return {name: np.asarray(data[name]) for name in data.dtype.names or ()}
 
 
 def _jsonable(obj):

@@ -10,7 +10,7 @@ from ..core.muscles import MUSCLES
 from ..stability.formulations import FORMULATIONS, Stability, perimeter_limit
 from .shoulder import _save, muscles_and_joint, plt
 
-COLORS = dict(zip(FORMULATIONS, plt.get_cmap("tab10").colors))
+COLORS = dict(zip(FORMULATIONS, plt.get_cmap("tab10")(np.arange(10))))
 
 
 def draw_perimeters(ax, distance_mm: float, names=("circle", "ellipse", "polynomial"), scale: float = 1.0) -> None:

@@ -18,7 +18,7 @@ def wrapped_path(start, end, radius: float, sense: int, length: float, element: 
     c = np.asarray(centre, dtype=float)
     p, q = np.asarray(start, float) - c, np.asarray(end, float) - c
     t_p, t_q, arc = (float(v) for v in wrap_arc(p, q, radius, sense))
-    pieces = []
+    pieces: list[tuple] = []
     if arc > 0.0:
         tp = radius * np.array([np.cos(t_p), np.sin(t_p)])
         tq = radius * np.array([np.cos(t_q), np.sin(t_q)])

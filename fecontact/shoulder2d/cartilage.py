@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from skfem import MeshQuad
 
 from ..fe.contact import CircleContact
 from ..fe.continuum import HyperelasticContinuum
@@ -21,7 +22,7 @@ class CartilageLayer:
     """A cartilage mesh with its material and thickness (build it from FEParameters with
     ``CartilageLayer.default(fe)`` or from a mesh file)."""
 
-    mesh: object
+    mesh: MeshQuad
     material: NeoHookean
     thickness_mm: float
     head_radius_mm: float = 24.0

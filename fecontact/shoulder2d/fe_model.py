@@ -16,13 +16,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.muscles import MUSCLES
+from ..fe.actuators import TensionConnector
 from ..fe.assembly import DofMap, System
+from ..fe.loads import AdaptiveStabilization, GroundSpring, PointLoad
+from ..fe.ratio_element import RatioElement
 from ..fe.points import PointSet
 from ..fe.solver import LoadPath, MarchOptions, NewtonOptions, StepRecord, march, newton
 from ..result import Result
 from .cartilage import CartilageLayer
 from .fe_parameters import FEParameters
-from .fe_parts import ORIGIN, HeadRelease, standard_parts
+from .fe_parts import ORIGIN, Chain, HeadRelease, standard_parts
 from .parameters import ShoulderParameters
 
 MOMENT_LENGTH_MM = 100.0          # moments divided by this in the convergence test
@@ -64,6 +67,18 @@ class ShoulderFE:
     parts : sequence of Part, optional
         Extra parts (ligaments, capsules, other loads), built after the standard ones.
     """
+
+    # handles the standard parts register (see fe_parts)
+    connector: TensionConnector
+    tension_dof: int
+    md_chain: Chain
+    ss_chain: Chain | None
+    uel: RatioElement
+    stabilization: GroundSpring | None
+    adaptive: AdaptiveStabilization
+    loads: PointLoad
+    cartilage: CartilageLayer | None
+    no_equilibrium_below: float | None = None
 
     def __init__(self, params: ShoulderParameters, fe: FEParameters | None = None,
                  head: str = "pinned", cartilage=None, ratio_schedule=None, parts=()):
@@ -218,6 +233,7 @@ class ShoulderFE:
             return None, pre.nit, f"the ball-socket start at {seed:g} deg failed: {pre.message}"
         u = pre.states[-1].copy()
         base = self.step(seed)
+        assert self.cartilage is not None                     # a free head has its layer
         f_gh = pinned.residual(u, base)[self.humerus[:2]]      # the pin's reaction
         gaps = self.cartilage.contact.gaps(self.system.state(u, base))
         anchor = self.pointset.positions(u)

@@ -88,8 +88,10 @@ def _chain_nodes(model: ShoulderFE, name: str, start, end, overhang: float) -> n
     return wrapped_path(start, end, radius, sense, length, model.fe.cable_element_mm)
 
 
-def _chain(model: ShoulderFE, pts, nodes, radius: float, block: str, extra=(), skip_first=False) -> Chain:
-    """Trusses between consecutive chain points and their contact with the wrap circle."""
+def _chain(model: ShoulderFE, pts, nodes, radius: float | None, block: str, extra=(), skip_first=False) -> Chain:
+    """Trusses between consecutive chain points and their contact with the wrap circle
+    (``radius``: checked by ``_chain_nodes``)."""
+    assert radius is not None
     rest = np.linalg.norm(np.diff(nodes, axis=0), axis=1)
     trusses = Truss(pts[:-1], pts[1:], rest, model.fe.cable_EA_N)
     contact_pts = list(pts[1:] if skip_first else pts) + list(extra)

@@ -102,7 +102,7 @@ def task_motion(task: str, every: int = 1) -> Motion:
     q = lowpass(t, np.column_stack([a[:, 0], gh + st, a[:, 2]]))
     m = from_angles(f"orthoload-{task}", t, q, scapula=lowpass(t, st))
     k = slice(None, None, int(every))
-    return Motion(m.name, m.t[k], m.q[k], m.qdot[k], m.qddot[k], scapula=m.scapula[k])
+    return Motion(m.name, m.t[k], m.q[k], m.qdot[k], m.qddot[k], scapula=None if m.scapula is None else m.scapula[k])
 
 
 def measured(task: str, at_t=None) -> Measured:

@@ -40,7 +40,8 @@ class Muscle3D:
             v = getattr(self, label)
             if isinstance(v, (str, bytes)) or not hasattr(v, "__len__") or len(v) != 3:
                 raise InputError(f"{f}.{label}", f"expected three coordinates [x, y, z] in mm, got {v!r}")
-            p = tuple(checks.number(f"{f}.{label}[{k}]", v[k]) for k in range(3))
+            p = (checks.number(f"{f}.{label}[0]", v[0]), checks.number(f"{f}.{label}[1]", v[1]),
+                 checks.number(f"{f}.{label}[2]", v[2]))
             if math.hypot(*p) <= r:
                 raise InputError(f"{f}.{label}", f"{list(p)} lies inside the wrap sphere of radius {r:g} mm: "
                                  "the muscle cannot wrap (it must lie outside the sphere)")

@@ -14,7 +14,7 @@ def _unit(v):
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
-def sphere_wrap(origin, insertion, radius: float):
+def sphere_wrap(origin, insertion, radius):
     """(wrapped, point, direction), each (...,) or (..., 3): where the origin-side span pulls
     the humerus (the tangent point when wrapped, else the insertion) and its unit direction
     (towards the origin)."""

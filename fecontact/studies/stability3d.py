@@ -39,9 +39,10 @@ def run_stability_3d(p: Shoulder3DParameters, motion: Motion, stability: Stabili
     table = motion_columns(p, motion, s, forces, reaction)
     table.update(frame_columns(frames, forces))
     failed = [(float(motion.t[k]), f.message) for k, f in enumerate(frames) if not f.success]
-    meta = {"motion": motion.name, "stability": stability.name, "u": stability.u, "scale": stability.scale,
+    wall = time.perf_counter() - t0
+    meta: dict = {"motion": motion.name, "stability": stability.name, "u": stability.u, "scale": stability.scale,
             "reserve_weight": stability.reserve_weight, "path": path, "frames": len(motion.t),
-            "failed_frames": failed, "wall_s": time.perf_counter() - t0}
+            "failed_frames": failed, "wall_s": wall}
     return StudyResult(not failed, "every frame solved" if not failed else f"{len(failed)} frames without a solution",
-                       sum(f.nit for f in frames), {"solve": meta["wall_s"]}, stability.name, table,
+                       sum(f.nit for f in frames), {"solve": wall}, stability.name, table,
                        {"frames": frames}, meta)

@@ -80,7 +80,9 @@ def run_study(tasks=tuple(TASKS), sensitivity: bool = True, on_run=None, every: 
     the subject's 3D parameters (default: Terrier et al. 2010 scaled to S8R)."""
     p = params or subject_parameters()
     t_start = time.perf_counter()
-    rows, tables, meas_all = [], {}, {}
+    rows: list[dict] = []
+    tables: dict[str, dict] = {}
+    meas_all: dict = {}
     for task in tasks:
         motion = task_motion(task, every)
         meas = measured(task, motion.t)

@@ -86,7 +86,7 @@ def run_sweep(model: str, params: ShoulderParameters, angles, fe: FEParameters |
         "message": "solved",
     }
     meta.update(extra)
-    return StudyResult(bool(meta["success"]), str(meta["message"]), int(meta.get("total_newton_iterations", 0)),
+    return StudyResult(bool(meta["success"]), str(meta["message"]), int(extra.get("total_newton_iterations", 0)),
                        {"solve": wall}, model, table, parts, meta)
 
 

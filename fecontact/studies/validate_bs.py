@@ -59,7 +59,7 @@ def refinement(params: ShoulderParameters, elements=(2.0, 1.0, 0.5, 0.25), angle
     return {"rows": rows, "order": order}
 
 
-CASES = {
+CASES: dict[str, dict | str] = {
     "unloaded": dict(),
     "hand 2 kg": dict(hand_mass_kg=2.0),
     "hand 5 kg": dict(hand_mass_kg=5.0),
@@ -71,7 +71,7 @@ CASES = {
 def case_parameters(name: str, base: ShoulderParameters | None = None) -> ShoulderParameters:
     base = base or ShoulderParameters()
     spec = CASES[name]
-    if spec == "deficient":
+    if isinstance(spec, str):                      # "deficient"
         return base.with_deficient(["SS", "SC", "IS"])
     return dataclasses.replace(base, **spec)
 

@@ -86,8 +86,8 @@ def case_homogeneous(material=CARTILAGE_LIKE):
     u[cont.node_dofs(right)[:, 0]] = lam - 1.0
     steps = np.linspace(0.1, 1.0, 10)
     stretch = LoadPath(steps, prescribe=lambda v, t: _set(v, cont.node_dofs(right)[:, 0], t * (lam - 1.0)))
-    res = march(system, stretch, u * 0, NewtonOptions(atol=1e-11))
-    s = cont.element_stresses(res.steps[-1].x)
+    stretched = march(system, stretch, u * 0, NewtonOptions(atol=1e-11))
+    s = cont.element_stresses(stretched.steps[-1].x)
     out.append(record("1 homogeneous", "uniaxial 1.3: sigma_xx (MPa)", s["sigma_xx"].mean(), ref[0, 0], 1e-8))
     out.append(record("1 homogeneous", "uniaxial 1.3: lateral stretch", s["J"].mean() / lam, l2, 1e-8))
     spread = max(np.ptp(s["sigma_xx"]), np.abs(s["sigma_yy"]).max()) / abs(ref[0, 0])
@@ -145,7 +145,7 @@ def case_patch_and_jacobians(material=CARTILAGE_LIKE):
     for name, comp in (("truss", Truss([fixed_pt, pts[0], slave], [pts[0], pts[1], pts[2]], [20.0, 15.0, 25.0], 1e3)),
                        ("contact", CircleContact(pts, c, 10.0, lam, complementarity_scale=5.0)),
                        ("rigid coupling", PointLoad([slave, pts[2]], lambda s: np.array([[10.0, -35.0], [3.0, 4.0]])))):
-        sysp = System(dmp, ps if ps.X0 is None else ps, [comp])
+        sysp = System(dmp, ps, [comp])
         out.append(record("2 jacobians", name, jacobian_error(sysp, u, None), 0.0, 1e-6, absolute=True))
     return out
 
@@ -318,7 +318,8 @@ def touching_start(ind: Indentation) -> np.ndarray:
 
 
 def case_cartilage(sizes=(0.7, 0.35, 0.175), forces=(50.0, 1000.0)):
-    out, hist = [], None
+    out: list[dict] = []
+    hist: list[float] = []
     for f in forces:
         vals = []
         for h in sizes:
