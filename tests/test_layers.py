@@ -124,12 +124,21 @@ def test_papers_cited_by_author_and_year():
 MAX_FUNCTION_LINES = 60
 
 
+def code_lines(node) -> int:
+    """Lines of a function without its docstring (doctests and prose are not code)."""
+    n = node.end_lineno - node.lineno + 1
+    first = node.body[0]
+    if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) and isinstance(first.value.value, str):
+        n -= first.end_lineno - first.lineno + 1
+    return n
+
+
 def test_functions_are_small():
     long = []
     for path in modules():
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
-                n = node.end_lineno - node.lineno + 1
+                n = code_lines(node)
                 if n > MAX_FUNCTION_LINES:
                     long.append(f"{path.relative_to(PACKAGE)}:{node.lineno} {node.name} ({n} lines)")
     assert not long, long

@@ -19,8 +19,8 @@ from ..core.muscles import MUSCLES
 from ..fe.actuators import TensionConnector
 from ..fe.assembly import DofMap, System
 from ..fe.loads import AdaptiveStabilization, GroundSpring, PointLoad
-from ..fe.ratio_element import RatioElement
 from ..fe.points import PointSet
+from ..fe.ratio_element import RatioElement
 from ..fe.solver import LoadPath, MarchOptions, NewtonOptions, StepRecord, march, newton
 from ..result import Result
 from .cartilage import CartilageLayer
