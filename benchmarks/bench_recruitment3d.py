@@ -1,4 +1,4 @@
-"""Solve time per frame and per movement of the 3D recruitment (seed 000): the four paper
+"""Solve time per frame and per movement of the 3D recruitment (Terrier et al. 2010): the four paper
 movements at 0.01 s, and slow abduction resampled to 2001 frames.
 
 Run: python benchmarks/bench_recruitment3d.py

@@ -15,7 +15,7 @@ from fecontact.studies.stability3d import run_stability_3d
 p = subject_parameters()
 motion = task_motion("lateral")
 run_stability_3d(p, task_motion("lateral", every=20), Stability("circle"))          # first calls
-print(f"lateral raise, {len(motion.t)} frames (seed 002's MATLAB RMR solver: 43 to 69 s per task)")
+print(f"lateral raise, {len(motion.t)} frames (the MATLAB RMR solver of Hasan et al. 2025: 43 to 69 s per task)")
 print("| formulation | path | per task (s) | mean per frame (ms) | max per frame (ms) | frames unsolved |")
 print("| --- | --- | --- | --- | --- | --- |")
 for name in FORMULATIONS:

@@ -1,6 +1,6 @@
 """Regenerate the shipped cartilage meshes: python meshes/generate.py
 
-Glenoid cartilage layer of SPEC section 3 (articular arc R 26 centred (2, 0), bone arc
+Glenoid cartilage layer of Terrier et al. 2008 (articular arc R 26 centred (2, 0), bone arc
 R 30 centred (4, 0), +-33 degree rims through the articular centre), 4-node
 quadrilaterals, boundaries tagged articular / bone / superior_rim / inferior_rim."""
 

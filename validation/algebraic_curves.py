@@ -1,6 +1,6 @@
-"""Algebraic ball-socket curves (S1) used to validate the finite-element models: F_MD,
+"""Algebraic ball-socket curves used to validate the finite-element models: F_MD,
 F_GH and contact angle against abduction, unloaded and with 2, 5 and 10 kg in the hand,
-with the values quoted by seed 001 (and SPEC section 2) marked, and a markdown table of
+with the values quoted by Terrier et al. 2008 (and our reading of its Appendix A) marked, and a markdown table of
 quoted value vs fecontact.
 
 Run: python validation/algebraic_curves.py [--out validation/out/algebraic]
@@ -44,16 +44,16 @@ def main(out: Path) -> str:
         ("contact angle 30-45 deg (deg)", "+12 to +13 (Fig. 2)",
          f"{beta[(alpha >= 30) & (alpha <= 45)].min():.1f} to {beta[(alpha >= 30) & (alpha <= 45)].max():.1f}", ""),
         ("resultant above the glenoid axis up to (deg)", "120 (Discussion)", f"{cross:g}", ""),
-        ("abs(beta) > 33 deg below (deg)", "about 2.5 (SPEC)", f"{alpha[np.abs(beta) > RIM_ANGLE_DEG].max():g}", "grid 0.25 deg"),
-        ("MD unwraps at alpha_gh (deg)", "68.2 (SPEC)", f"{wrap_switch_angle(p, 'MD'):.2f}",
+        ("abs(beta) > 33 deg below (deg)", "about 2.5 (Appendix A reading)", f"{alpha[np.abs(beta) > RIM_ANGLE_DEG].max():g}", "grid 0.25 deg"),
+        ("MD unwraps at alpha_gh (deg)", "68.2 (Appendix A reading)", f"{wrap_switch_angle(p, 'MD'):.2f}",
          "Eq. 12 (with I_x) gives 68.14 exactly"),
-        ("SS unwraps at alpha_gh (deg)", "51.3 (SPEC)", f"{wrap_switch_angle(p, 'SS'):.2f}",
-         "Eq. 13 as printed gives 51.01 exactly; SPEC's 51.3 is not reproduced by Table A1"),
-        ("peak F_MD, 10 kg (N)", "about 1200 (Results)", f"{t10['F_MD_N'].max():.0f}", "SPEC: 1.16 kN"),
-        ("peak F_GH, 10 kg (N)", "about 4000 (Results)", f"{t10['F_GH_N'].max():.0f}", "SPEC: 3.8 kN"),
-        ("beta at 45 deg, SS+SC+IS deficient (deg)", "> 33 (SPEC)", f"{deficient['contact_angle_deg'][0]:.1f}", ""),
+        ("SS unwraps at alpha_gh (deg)", "51.3 (Appendix A reading)", f"{wrap_switch_angle(p, 'SS'):.2f}",
+         "Eq. 13 as printed gives 51.01 exactly; the reading's 51.3 is not reproduced by Table A1"),
+        ("peak F_MD, 10 kg (N)", "about 1200 (Results)", f"{t10['F_MD_N'].max():.0f}", "Table A1: 1.16 kN"),
+        ("peak F_GH, 10 kg (N)", "about 4000 (Results)", f"{t10['F_GH_N'].max():.0f}", "Table A1: 3.8 kN"),
+        ("beta at 45 deg, SS+SC+IS deficient (deg)", "> 33 (Appendix A reading)", f"{deficient['contact_angle_deg'][0]:.1f}", ""),
     ]
-    md = ["| quantity | paper / SPEC | fecontact | note |", "| --- | --- | --- | --- |"]
+    md = ["| quantity | paper / reading | fecontact | note |", "| --- | --- | --- | --- |"]
     md += [f"| {q} | {ref} | {val} | {note} |" for q, ref, val, note in rows]
     text = "\n".join(md) + "\n"
     (out / "algebraic_validation.md").write_text(text)

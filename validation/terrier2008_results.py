@@ -1,11 +1,11 @@
-"""Reproduce seed 001 (Terrier et al. 2008): Fig. 2 (F_GH and contact position for the
+"""Reproduce Terrier et al. 2008: Fig. 2 (F_GH and contact position for the
 algebraic, BS and AC models), Fig. 3 (translation against abduction; maximal translation
 against the handheld mass), the massive tear, contact pressure along the glenoid, the mesh
 convergence of the AC results and the sensitivity to what the paper leaves open
 (out-of-plane thickness, Poisson ratio). Writes tables, figures and a markdown table
 quantity | paper | fecontact | difference into --out.
 
-Run: python validation/seed001_results.py [--out validation/out/seed001] [--quick]
+Run: python validation/terrier2008_results.py [--out validation/out/terrier2008] [--quick]
 """
 
 import argparse
@@ -163,14 +163,14 @@ def main(out: Path, quick: bool):
            zip(zip(*[sens[k] for k in sens]), why)]
     md += ["", f"Wall time: {time.perf_counter() - t0:.0f} s."]
     text = "\n".join(md) + "\n"
-    (out / "seed001_results.md").write_text(text)
-    (out / "seed001_results.json").write_text(json.dumps({"orders": orders}, indent=2))
+    (out / "terrier2008_results.md").write_text(text)
+    (out / "terrier2008_results.json").write_text(json.dumps({"orders": orders}, indent=2))
     return text
 
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=Path(__file__).parent / "out" / "seed001")
+    ap.add_argument("--out", type=Path, default=Path(__file__).parent / "out" / "terrier2008")
     ap.add_argument("--quick", action="store_true", help="coarser angle steps")
     args = ap.parse_args()
     print(main(args.out, args.quick))
