@@ -169,3 +169,16 @@ def test_bad_stability_input_is_one_line():
         Stability("planar", u=-1.0)
     with pytest.raises(InputError, match="glenoid_depth_mm"):
         Stability("curve", glenoid_depth_mm=30.0)
+
+
+def test_registry_holds_every_formulation_once():
+    from fecontact.stability.formulations import FORMULATIONS
+    from fecontact.stability.registry import REGISTRY
+
+    assert tuple(REGISTRY) == FORMULATIONS
+    assert all(REGISTRY[n].name == n for n in FORMULATIONS)
+    assert {n: REGISTRY[n].perimeter for n in FORMULATIONS if REGISTRY[n].perimeter} == {
+        "circle": "circle", "ellipse": "ellipse", "polynomial": "polynomial", "conditional": "circle"}
+    assert [n for n in FORMULATIONS if REGISTRY[n].has_convex(two_d=False)] == [
+        "none", "point", "circle", "ellipse", "conditional", "planar"]
+    assert REGISTRY["polynomial"].has_convex(two_d=True) and not REGISTRY["curve"].has_convex(two_d=True)

@@ -8,6 +8,7 @@ import numpy as np
 
 from ..core.muscles import MUSCLES
 from ..stability.formulations import FORMULATIONS, Stability, perimeter_limit
+from ..stability.registry import REGISTRY
 from .shoulder import _save, muscles_and_joint, plt
 
 COLORS = dict(zip(FORMULATIONS, plt.get_cmap("tab10")(np.arange(10))))
@@ -91,7 +92,7 @@ def plot_sensitivity(runs: dict, meas, path, title: str, body_weight_N: float, d
             t = runs[lab]
             ax.plot(t["time_s"], 100 * t["R_BW"], lw=1, label=lab)
             ax2.plot(distance_mm * t["direction_ap"], distance_mm * t["direction_si"], lw=1, label=lab)
-        draw_perimeters(ax2, distance_mm, names=("polynomial",) if name == "polynomial" else ("circle",))
+        draw_perimeters(ax2, distance_mm, names=(REGISTRY[name].perimeter or "circle",))
         ax.set(title=f"{name}: {field}", xlabel="time (s)", ylabel="GH force (%BW)")
         ax2.set(xlabel="anterior (mm)", ylabel="superior (mm)", xlim=(-40, 40), ylim=(-40, 40))
         ax2.set_aspect("equal")

@@ -63,6 +63,8 @@ class Formulation:
     """The default: no stability term (a quadratic program)."""
 
     name = "none"
+    perimeter: str | None = None
+    """The perimeter the formulation holds the direction to, if any."""
 
     def has_convex(self, two_d: bool) -> bool:
         return True
@@ -98,6 +100,7 @@ class Point(Formulation):
 
 class Circle(Formulation):
     name = "circle"
+    perimeter = "circle"
 
     def solve_convex(self, prob, s, two_d=False):
         return circle_program(prob, s, s.circle_limit * s.scale)
@@ -108,6 +111,7 @@ class Circle(Formulation):
 
 class Ellipse(Formulation):
     name = "ellipse"
+    perimeter = "ellipse"
 
     def cone_rows(self, prob, s):
         return soc_rows(prob, 1.0 / (np.array([s.ellipse_si, s.ellipse_ap])[:prob.V.shape[0]] * s.scale))
@@ -120,6 +124,7 @@ class Polynomial(Formulation):
     """Convex only in 2D, where the perimeter is two half-planes (superior and inferior)."""
 
     name = "polynomial"
+    perimeter = "polynomial"
 
     def has_convex(self, two_d):
         return two_d
@@ -166,6 +171,7 @@ def outside_circle(L: Lifted, s: Stability):
 
 class Conditional(Formulation):
     name = "conditional"
+    perimeter = "circle"            # beyond it the penalty acts
 
     def solve_convex(self, prob, s, two_d=False):
         x0, status, it0 = cone_program(prob, s)

@@ -21,6 +21,7 @@ from ..shoulder3d.orthoload import (
     task_motion,
 )
 from ..stability.formulations import FORMULATIONS, Stability, perimeter_limit
+from ..stability.registry import formulation
 from .stability3d import run_stability_3d
 
 SENSITIVITY = [("planar", "u", 1.0), ("planar", "u", 10.0), ("curve", "u", 1.0), ("curve", "u", 10.0),
@@ -42,8 +43,8 @@ def compare(table: dict, meas, stability: Stability, body_weight_N: float) -> di
     d_pred = np.column_stack([table["direction_si"], table["direction_ap"]])
     d_ref = meas.direction
     on = np.zeros(len(pred), dtype=bool)
-    if stability.name in ("circle", "ellipse", "polynomial", "conditional"):
-        per = "circle" if stability.name == "conditional" else stability.name
+    per = formulation(stability).perimeter
+    if per is not None:
         lim = perimeter_limit(per, np.nan_to_num(d_pred), stability)
         on = np.abs(table["r_sc"] - lim) <= 0.01 * lim
     return {"frames": len(pred), "solved": int(ok.sum()),
