@@ -1,4 +1,5 @@
-"""The two kinds of failure a user sees: bad input and a model that cannot be solved."""
+"""The failures a user sees: bad input, a model that cannot be solved, an output that cannot
+be written, and an interruption."""
 
 
 class InputError(ValueError):
@@ -24,3 +25,24 @@ class SolverError(RuntimeError):
         self.where = where
         self.partial = partial
         super().__init__(f"{where}: {message}" if where else message)
+
+
+class OutputError(RuntimeError):
+    """A result could not be written (a full disk, no permission, a closed stream), or the
+    environment cannot do what was asked (a plotting backend that does not exist).
+
+    ``str(err)`` is one line, ``"<path or what>: <problem>"``; nothing was left half-written.
+    """
+
+    def __init__(self, where, problem: str):
+        self.where = str(where)
+        self.problem = problem
+        super().__init__(f"{where}: {problem}")
+
+
+class Interrupted(BaseException):
+    """The run was stopped by a signal (SIGINT or SIGTERM); ``code`` is the exit status."""
+
+    def __init__(self, signal_name: str, code: int):
+        self.signal_name, self.code = signal_name, code
+        super().__init__(signal_name)

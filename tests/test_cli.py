@@ -11,6 +11,7 @@ import pytest
 
 from fecontact.cli.main import main
 from fecontact.cli.outputs import SWEEP_FILES
+from fecontact.io.result_folder import MANIFEST
 from fecontact.core.joint_force import BASE_COLUMNS, columns_for
 from fecontact.io.files import read_table
 
@@ -26,7 +27,8 @@ def test_sweep_writes_table_json_figures(tmp_path, capsys):
     code, stdout, _ = run(["sweep", "--model", "algebraic", "--from", "1", "--to", "180",
                            "--step", "1", "--out", str(out)], capsys)
     assert code == 0 and "peak F_GH" in stdout
-    assert sorted(p.name for p in out.iterdir()) == sorted(set(SWEEP_FILES) - {"fields.pvd", "translation.png"})
+    assert sorted(p.name for p in out.iterdir()) == sorted(set(SWEEP_FILES) - {"fields.pvd", "fields", "translation.png"}
+                                                           | {MANIFEST})
     header = (out / "sweep.csv").read_text().splitlines()[0].split(",")
     assert header == columns_for("algebraic") == BASE_COLUMNS
     table = read_table(out / "sweep.csv")

@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
-from ..errors import InputError
 from . import options
 
 
@@ -17,13 +14,11 @@ def add(sub) -> None:
 
 
 def run(args) -> int:
-    from ..io.config import save_parameters
-    from ..shoulder2d.fe_parameters import FEParameters
+    from ..io.config import config_text
+    from ..io.result_folder import write_file_atomically
 
     params = options.shoulder_parameters(args)
-    path = Path(args.out)
-    if path.exists() and not args.force:
-        raise InputError("--out", f"{path} exists; pass --force to overwrite it")
-    save_parameters(params, path, options.fe_parameters(args) or FEParameters())
+    text = config_text(params, options.fe_parameters(args), options.shoulder3d_config(args))
+    path = write_file_atomically(args.out, text, args.force)
     print(f"parameters written to {path}")
     return options.EXIT_OK

@@ -6,9 +6,10 @@ from __future__ import annotations
 import argparse
 
 from ..core.muscles import MUSCLES, REFERENCE_MUSCLE
-from ..errors import InputError
+from ..errors import InputError, OutputError
 
-EXIT_OK, EXIT_INPUT, EXIT_SOLVER = 0, 2, 3
+EXIT_OK, EXIT_INPUT, EXIT_SOLVER, EXIT_OUTPUT = 0, 2, 3, 4
+EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143
 
 
 class Parser(argparse.ArgumentParser):
@@ -38,11 +39,13 @@ def ratio(text: str) -> tuple[str, float]:
 
 
 def muscle_list(text: str) -> list[str]:
-    """The muscles of ``--deficient``."""
+    """The muscles of ``--deficient`` (the reference muscle is refused by the parameters)."""
+    allowed = ", ".join(m for m in MUSCLES if m != REFERENCE_MUSCLE)
     names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        raise InputError("--deficient", f"{text!r} names no muscle; allowed: {allowed}")
     for n in names:
         if n not in MUSCLES:
-            allowed = ", ".join(m for m in MUSCLES if m != REFERENCE_MUSCLE)
             raise InputError("--deficient", f"unknown muscle {n!r}; allowed: {allowed}")
     return names
 
@@ -81,6 +84,29 @@ def columns(args) -> tuple[str, str, str]:
     return cols[0], cols[1], cols[2]
 
 
+def name_list(field: str, text: str, allowed) -> list[str]:
+    """Comma-separated names, each one of ``allowed`` and none twice."""
+    names = [n.strip() for n in text.split(",")]
+    if not any(names) or not all(names):
+        raise InputError(field, f"{text!r}: give names separated by commas, from {', '.join(allowed)}")
+    for n in names:
+        if n not in allowed:
+            raise InputError(field, f"{n!r} is not one of {', '.join(allowed)}")
+    if len(set(names)) < len(names):
+        twice = next(n for n in names if names.count(n) > 1)
+        raise InputError(field, f"{twice!r} is given twice")
+    return names
+
+
+def require_plotting() -> None:
+    """Fail before computing when figures cannot be drawn (a bad MPLBACKEND)."""
+    from ..plotting import backend_problem
+
+    problem = backend_problem()
+    if problem:
+        raise OutputError("MPLBACKEND", problem)
+
+
 def with_hand_mass(params, hand_mass):
     """``params`` (2D or 3D) with the ``--hand-mass`` of the command line, if given."""
     if hand_mass is None:
@@ -105,8 +131,46 @@ def shoulder_parameters(args):
     return params
 
 
+def shoulder3d_parameters(config):
+    """The 3D parameters: Table 1 of Terrier et al. 2010, or the [shoulder3d] table of
+    the config file ``config`` on top of it."""
+    from ..io.config import load_3d_parameters
+    from ..shoulder3d.parameters import Shoulder3DParameters
+
+    return load_3d_parameters(config) if config else Shoulder3DParameters()
+
+
+def shoulder3d_config(args):
+    """The 3D parameters of ``--config``, validated (for ``config`` to write them back)."""
+    return shoulder3d_parameters(args.config)
+
+
 def fe_parameters(args):
     """The [fe] table of the config file (None: the defaults)."""
     from ..io.config import load_fe_parameters
 
     return load_fe_parameters(args.config) if args.config else None
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def numeric_values_as_options(argv: list[str]) -> list[str]:
+    """``--from -inf`` as ``--from=-inf``: argparse reads a value starting with '-' that is
+    not a plain negative number as an option; every option's value then gets its own check."""
+    out, i = [], 0
+    while i < len(argv):
+        token = argv[i]
+        nxt = argv[i + 1] if i + 1 < len(argv) else ""
+        if token.startswith("--") and "=" not in token and nxt.startswith("-") and _is_number(nxt):
+            out.append(f"{token}={nxt}")
+            i += 2
+        else:
+            out.append(token)
+            i += 1
+    return out

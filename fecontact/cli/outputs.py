@@ -1,5 +1,6 @@
 """The files of each command and study: tables and reports through ``fecontact.io``,
-figures through ``fecontact.plotting`` (imported only when drawing)."""
+figures through ``fecontact.plotting`` (imported only when drawing). Each ``save_*`` writes
+into a fresh folder (the staging folder of ``fecontact.io.result_folder.ResultFolder``)."""
 
 from __future__ import annotations
 
@@ -8,13 +9,13 @@ from pathlib import Path
 
 from .._version import __version__
 from ..core.joint_force import columns_for
-from ..io.files import ensure_dir, prepare_output, write_json, write_table
+from ..io.files import write_json, write_table
 from ..io.reports import stability_markdown, sweep_summary, validation_markdown
 from ..result import StudyResult
 from ..shoulder3d.orthoload import TASKS
 
 SWEEP_FILES = ("sweep.csv", "sweep.json", "summary.txt", "forces.png", "contact_angle.png", "translation.png",
-               "fields.pvd")
+               "fields.pvd", "fields")
 DEFICIENCY_FILES = ("deficiency.csv", "deficiency.png")
 LOAD_FILES = ("load.csv", "load.png")
 VALIDATION_FILES = ("validate.csv", "validate.md", "validate.json", "validate_forces.png", "validate_refinement.png")
@@ -24,11 +25,9 @@ STABILITY_FILES = (("stability_summary.csv", "stability_summary.md", "stability.
                    + tuple(f"frames_{t}.csv" for t in TASKS))
 
 
-def save_sweep(out_dir, res: StudyResult, figures: bool = True, force: bool = False) -> Path:
+def save_sweep(out: Path, res: StudyResult, figures: bool = True) -> None:
     """sweep.csv, sweep.json, summary.txt and (optionally) the figures."""
     model, table, meta = res.name, res.table() if res.columns else {}, res.meta
-    # fields.pvd may just have been written by this run (the CLI checked the folder before)
-    out = ensure_dir(prepare_output(out_dir, [f for f in SWEEP_FILES if f != "fields.pvd"], force))
     t0 = time.perf_counter()
     if table:
         write_table(out / "sweep.csv", table, columns_for(model))
@@ -42,14 +41,13 @@ def save_sweep(out_dir, res: StudyResult, figures: bool = True, force: bool = Fa
         if model == "ac":
             plot_translation(table, out / "translation.png", title="articular contact")
     write_json(out / "sweep.json", dict(meta, timings_s=dict(meta["timings_s"], write=time.perf_counter() - t0)))
-    return out
 
 
-def save_fields(out_dir, res: StudyResult) -> list[Path]:
+def save_fields(out: Path, res: StudyResult) -> list[Path]:
     """ParaView files of a finite-element sweep (fields.pvd, fields/*.vtu)."""
     from ..io.fields import write_fields
 
-    return write_fields(res.parts["model"], res.parts["sweep"], ensure_dir(out_dir))
+    return write_fields(res.parts["model"], res.parts["sweep"], out)
 
 
 def save_deficiency(out: Path, res: StudyResult) -> None:

@@ -10,7 +10,7 @@ from .._version import __version__
 from ..errors import InputError
 from ..stability.formulations import FORMULATIONS, Stability
 from . import options
-from .recruit3d import movement, shoulder3d_parameters
+from .recruit3d import movement
 
 FILES = ("recruit.csv", "recruit.json", "recruit.png")
 
@@ -80,7 +80,7 @@ def _recruit_3d(args, st: Stability):
     cols = options.columns(args)
     if sum(a is not None for a in (args.movement, args.motion, args.task)) > 1:
         raise InputError("--movement", "give one of --movement, --motion, --task")
-    base = shoulder3d_parameters(args.config)
+    base = options.shoulder3d_parameters(args.config)
     if args.task is not None:
         from ..shoulder3d.orthoload import subject_parameters, task_motion
 
@@ -93,20 +93,23 @@ def _recruit_3d(args, st: Stability):
 
 
 def run(args) -> int:
-    from ..io.files import ensure_dir, prepare_output, write_json, write_table
-    from ..plotting.stability import plot_recruit
+    from ..io.files import write_json, write_table
+    from ..io.result_folder import ResultFolder
 
     st = stability(args)
     _, solve, (x_key, x_label, peak_key) = _recruit_2d(args, st) if args.model == "2d" else _recruit_3d(args, st)
-    out = ensure_dir(prepare_output(args.out, FILES, args.force))
-    res = solve()
-    table, meta = res.table(), dict(res.meta, model=args.model)
-    write_table(out / "recruit.csv", table, list(table))
-    write_json(out / "recruit.json", dict(meta, version=__version__))
-    plot_recruit(table, out / "recruit.png", f"{args.model} recruitment, stability {st.name}", x_key, x_label,
-                 st.glenoid_distance_mm)
+    options.require_plotting()
+    with ResultFolder(args.out, FILES, args.force) as staging:
+        from ..plotting.stability import plot_recruit
+
+        res = solve()
+        table, meta = res.table(), dict(res.meta, model=args.model)
+        write_table(staging / "recruit.csv", table, list(table))
+        write_json(staging / "recruit.json", dict(meta, version=__version__))
+        plot_recruit(table, staging / "recruit.png", f"{args.model} recruitment, stability {st.name}", x_key,
+                     x_label, st.glenoid_distance_mm)
     failed = len(meta["failed_frames"])
     print(f"{args.model} recruitment ({st.name}): {meta['frames']} frames, peak GH force "
           f"{100 * np.nanmax(table[peak_key]):.1f} %BW, {failed} frames without a solution, "
-          f"{meta['wall_s']:.2f} s; written to {out}")
+          f"{meta['wall_s']:.2f} s; written to {args.out}")
     return options.EXIT_OK if failed == 0 else options.EXIT_SOLVER

@@ -32,15 +32,6 @@ def add(sub) -> None:
     r3.set_defaults(run=run)
 
 
-def shoulder3d_parameters(config):
-    """The 3D parameters: Table 1 of Terrier et al. 2010, or the [shoulder3d] table of
-    the config file ``config`` on top of it."""
-    from ..io.config import load_3d_parameters
-    from ..shoulder3d.parameters import Shoulder3DParameters
-
-    return load_3d_parameters(config) if config else Shoulder3DParameters()
-
-
 def movement(name: str, step: float | None, cols, field: str = "--movement"):
     """A paper movement by name (sampled every ``step`` s) or a motion file."""
     from ..shoulder3d.movements import paper_movement, read_motion
@@ -54,19 +45,22 @@ def movement(name: str, step: float | None, cols, field: str = "--movement"):
 
 
 def run(args) -> int:
-    from ..io.files import ensure_dir, prepare_output, write_json, write_table
-    from ..plotting.shoulder import plot_recruit3d
+    from ..io.files import write_json, write_table
+    from ..io.result_folder import ResultFolder
     from ..shoulder3d.motion_run import run_motion
 
-    p = options.with_hand_mass(shoulder3d_parameters(args.config), args.hand_mass)
+    p = options.with_hand_mass(options.shoulder3d_parameters(args.config), args.hand_mass)
     motion = movement(args.movement, args.step, options.columns(args))
-    out = ensure_dir(prepare_output(args.out, FILES, args.force))
-    res = run_motion(p, motion)
-    table = res.table()
-    write_table(out / "recruit3d.csv", table, list(table))
-    write_json(out / "recruit3d.json", dict(res.meta, hand_mass_kg=p.hand_mass_kg, version=__version__))
-    plot_recruit3d(table, out / "recruit3d.png", motion.name)
+    options.require_plotting()
+    with ResultFolder(args.out, FILES, args.force) as staging:
+        from ..plotting.shoulder import plot_recruit3d
+
+        res = run_motion(p, motion)
+        table = res.table()
+        write_table(staging / "recruit3d.csv", table, list(table))
+        write_json(staging / "recruit3d.json", dict(res.meta, hand_mass_kg=p.hand_mass_kg, version=__version__))
+        plot_recruit3d(table, staging / "recruit3d.png", motion.name)
     ok = table["status_ok"] > 0
     print(f"{motion.name}: {len(ok)} frames, peak reaction {100 * np.nanmax(table['R_BW']):.1f} %BW, "
-          f"{int((~ok).sum())} infeasible frames, {res.meta['wall_s']:.2f} s; written to {out}")
+          f"{int((~ok).sum())} infeasible frames, {res.meta['wall_s']:.2f} s; written to {args.out}")
     return options.EXIT_OK if res.success else options.EXIT_SOLVER

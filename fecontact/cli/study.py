@@ -24,7 +24,8 @@ def add(sub) -> None:
     st.add_argument("--from", dest="start", type=float, default=10.0, metavar="DEG", help="first angle (default 10)")
     st.add_argument("--to", dest="stop", type=float, default=170.0, metavar="DEG", help="last angle (default 170)")
     st.add_argument("--step", type=float, default=10.0, metavar="DEG", help="angle step (default 10)")
-    st.add_argument("--config", metavar="FILE.toml", help="parameters (see `fecontact config`)")
+    st.add_argument("--config", metavar="FILE.toml", help="parameters (see `fecontact config`); stability: "
+                    "its [shoulder3d] table, scaled to the Orthoload subject")
     st.add_argument("--tasks", default="lateral,anterior,posterior", metavar="T1,T2",
                     help="stability: Orthoload tasks (default all three)")
     st.add_argument("--no-sensitivity", action="store_true", help="stability: skip the u and scale runs")
@@ -38,64 +39,60 @@ def add(sub) -> None:
 def run(args) -> int:
     if args.name == "stability":
         return _stability(args)
-    from ..io.files import ensure_dir, prepare_output
+    from ..io.result_folder import ResultFolder
     from ..studies.sweep import sweep_angles
 
     angles = sweep_angles(args.start, args.stop, args.step)
     params = options.shoulder_parameters(args)
     fe = options.fe_parameters(args)
+    options.require_plotting()
     if args.name == "coupling":
         return _coupling(args, angles, params, fe)
     from ..studies.ac_studies import deficiency_study, load_study
 
     files = outputs.DEFICIENCY_FILES if args.name == "deficiency" else outputs.LOAD_FILES
-    out = prepare_output(args.out, files, args.force)
-    if args.name == "deficiency":
-        res = deficiency_study(angles, params, fe)
-        outputs.save_deficiency(ensure_dir(out), res)
-    else:
-        res = load_study(angles, params=params, fe=fe)
-        outputs.save_load(ensure_dir(out), res)
+    with ResultFolder(args.out, files, args.force) as staging:
+        if args.name == "deficiency":
+            res = deficiency_study(angles, params, fe)
+            outputs.save_deficiency(staging, res)
+        else:
+            res = load_study(angles, params=params, fe=fe)
+            outputs.save_load(staging, res)
     print("\n".join(res.lines))
-    print(f"written to {out}")
+    print(f"written to {args.out}")
     return options.EXIT_OK
 
 
 def _coupling(args, angles, params, fe) -> int:
-    from ..io.files import ensure_dir, prepare_output
+    from ..io.result_folder import ResultFolder
     from ..studies.stability_coupling import coupling_study
 
-    names = [n for n in args.formulations.split(",") if n]
-    bad = [n for n in names if n not in FORMULATIONS]
-    if bad or not names:
-        raise InputError("--formulations", f"{bad[0] if bad else args.formulations!r} is not one of "
-                         f"{', '.join(FORMULATIONS)}")
-    out = prepare_output(args.out, outputs.COUPLING_FILES, args.force)
-    res = coupling_study(names, angles, params, fe)
-    outputs.save_coupling(ensure_dir(out), res)
+    names = options.name_list("--formulations", args.formulations, FORMULATIONS)
+    with ResultFolder(args.out, outputs.COUPLING_FILES, args.force) as staging:
+        res = coupling_study(names, angles, params, fe)
+        outputs.save_coupling(staging, res)
     print("\n".join(res.lines))
-    print(f"{len(names)} formulations coupled with the AC model; written to {out}")
+    print(f"{len(names)} formulations coupled with the AC model; written to {args.out}")
     return options.EXIT_OK
 
 
 def _stability(args) -> int:
-    from ..io.files import ensure_dir, prepare_output
-    from ..shoulder3d.orthoload import TASKS
+    from ..io.result_folder import ResultFolder
+    from ..shoulder3d.orthoload import TASKS, subject_parameters
     from ..studies.stability_study import run_study
 
-    tasks = [t for t in args.tasks.split(",") if t]
-    bad = [t for t in tasks if t not in TASKS]
-    if bad or not tasks:
-        raise InputError("--tasks", f"{bad[0] if bad else args.tasks!r} is not one of {', '.join(TASKS)}")
+    tasks = options.name_list("--tasks", args.tasks, TASKS)
     if args.every < 1:
         raise InputError("--every", f"{args.every} not allowed: use 1 or more")
-    out = prepare_output(args.out, outputs.STABILITY_FILES, args.force)
+    subject = subject_parameters(options.shoulder3d_parameters(args.config))
+    options.require_plotting()
 
     def echo(task, label, row):
         print(f"  {task:9s} {label:26s} RMSE {row['rmse_BW_pct']:6.1f} %BW, {row['task_s']:5.2f} s", flush=True)
-    res = run_study(tuple(tasks), not args.no_sensitivity, echo, args.every)
-    outputs.save_stability_study(ensure_dir(out), res)
+    with ResultFolder(args.out, outputs.STABILITY_FILES, args.force) as staging:
+        res = run_study(tuple(tasks), not args.no_sensitivity, echo, args.every, params=subject)
+        outputs.save_stability_study(staging, res)
     for t, r in outputs.best_rows(res.parts["rows"], tasks).items():
         print(f"{t}: lowest magnitude RMSE {r['rmse_BW_pct']:.1f} %BW ({r['formulation']})")
-    print(f"written to {out}")
+    print(f"written to {args.out}")
     return options.EXIT_OK

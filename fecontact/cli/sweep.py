@@ -5,6 +5,8 @@ from __future__ import annotations
 import sys
 import time
 
+import numpy as np
+
 from ..errors import InputError
 from . import options, outputs
 
@@ -36,8 +38,8 @@ def add(sub) -> None:
 
 
 def run(args) -> int:
-    from ..io.files import prepare_output
     from ..io.reports import sweep_summary
+    from ..io.result_folder import ResultFolder
     from ..studies.sweep import run_sweep, sweep_angles
 
     t0 = time.perf_counter()
@@ -45,24 +47,29 @@ def run(args) -> int:
     if args.reverse:
         angles = angles[::-1]
     params = options.shoulder_parameters(args)
-    prepare_output(args.out, outputs.SWEEP_FILES, args.force)     # refuse before computing
     fe = options.fe_parameters(args)
     if args.fields and args.model == "algebraic":
         raise InputError("--fields", "field output needs a finite-element model (--model bs or ac)")
-    res = run_sweep(args.model, params, angles, fe, progress=sys.stderr.isatty())
-    if args.fields:
-        outputs.save_fields(args.out, res)
-    res.meta["command"] = " ".join(["fecontact"] + sys.argv[1:])
-    out = outputs.save_sweep(args.out, res, figures=not args.no_figures, force=args.force)
+    if not args.no_figures:
+        options.require_plotting()
+    with ResultFolder(args.out, outputs.SWEEP_FILES, args.force) as staging:
+        res = run_sweep(args.model, params, angles, fe, progress=sys.stderr.isatty())
+        if args.fields:
+            outputs.save_fields(staging, res)
+        res.meta["command"] = " ".join(["fecontact"] + sys.argv[1:])
+        outputs.save_sweep(staging, res, figures=not args.no_figures)
     print(sweep_summary(args.model, res.table() if res.columns else {}), end="")
-    print(f"written to {out} in {time.perf_counter() - t0:.2f} s")
-    return _exit_code(res, out)
+    print(f"written to {args.out} in {time.perf_counter() - t0:.2f} s")
+    return _exit_code(res, args.out)
 
 
 def _exit_code(res, out) -> int:
     meta = res.meta
     if res.success:
         return options.EXIT_OK
+    if not res.columns or not np.any(res.table()["converged"] > 0):
+        print(f"fecontact: solver failure: no angle converged: {meta['message']}", file=sys.stderr)
+        return options.EXIT_SOLVER
     if meta.get("only_known_limits"):
         print(f"note: no solution at {', '.join(f'{a:g}' for a in meta['unsolved_deg'])} deg, the "
               "model's known limits (no equilibrium in the socket at the lowest angles; slack "

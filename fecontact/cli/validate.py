@@ -18,14 +18,15 @@ def add(sub) -> None:
 
 
 def run(args) -> int:
-    from ..io.files import ensure_dir, prepare_output
+    from ..io.result_folder import ResultFolder
     from ..studies.sweep import sweep_angles
     from ..studies.validate_bs import run_validation
 
     angles = sweep_angles(0.0, 180.0, args.step)
-    out = prepare_output(args.out, outputs.VALIDATION_FILES, args.force)
-    res = run_validation(angles)
-    outputs.save_validation(ensure_dir(out), res)
+    options.require_plotting()
+    with ResultFolder(args.out, outputs.VALIDATION_FILES, args.force) as staging:
+        res = run_validation(angles)
+        outputs.save_validation(staging, res)
     print("\n".join(res.lines))
-    print(f"written to {out}")
+    print(f"written to {args.out}")
     return options.EXIT_OK if res.success else options.EXIT_SOLVER

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+
 from . import options
 
 
@@ -23,13 +25,15 @@ def _line(r: dict) -> str:
 
 
 def run(args) -> int:
-    from ..io.files import ensure_dir, prepare_output, write_json
+    from ..io.files import write_json
+    from ..io.result_folder import ResultFolder
     from ..studies.verification import run_all
 
-    out = prepare_output(args.out, ("verify.json",), args.force) if args.out else None
-    records = run_all(lambda r: print(_line(r)))
+    folder = ResultFolder(args.out, ("verify.json",), args.force) if args.out is not None else None
+    with folder if folder is not None else contextlib.nullcontext() as staging:
+        records = run_all(lambda r: print(_line(r)))
+        if staging is not None:
+            write_json(staging / "verify.json", records)
     failed = [r for r in records if not r["passed"]]
-    print(f"{len(records) - len(failed)} passed, {len(failed)} failed")
-    if out is not None:
-        write_json(ensure_dir(out) / "verify.json", records)
+    print(f"checks: {len(records) - len(failed)} of {len(records)} within their tolerances")
     return options.EXIT_OK if not failed else options.EXIT_SOLVER

@@ -9,7 +9,6 @@ without wrapping has no ``wrap_radius_mm`` key in a saved file; ``wrap_radius_mm
 from __future__ import annotations
 
 import dataclasses
-import os
 import tomllib
 from pathlib import Path
 
@@ -99,18 +98,33 @@ def load_fe_parameters(path) -> FEParameters:
         raise InputError(f"{path}: {err.field}", err.problem) from None
 
 
-def read_toml(path) -> dict:
-    """Read a TOML file; a missing or malformed file raises InputError naming it."""
+MAX_CONFIG_BYTES = 1 << 20
+"""A config file is a few kB; anything beyond 1 MiB is not one."""
+
+
+def read_toml(path, field: str = "--config") -> dict:
+    """Read a TOML file (UTF-8, a byte-order mark allowed); a missing, oversized, binary or
+    malformed file raises InputError naming it."""
     path = Path(path)
     try:
-        with open(path, "rb") as fh:
-            return tomllib.load(fh)
-    except FileNotFoundError:
-        raise InputError("config", f"{path}: no such file") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
-        raise InputError("config", f"{path}: not valid TOML ({err})") from None
+        if not path.is_file():
+            raise InputError(field, f"{path}: {'no such file' if not path.exists() else 'not a regular file'}")
+        if path.stat().st_size > MAX_CONFIG_BYTES:
+            raise InputError(field, f"{path}: {path.stat().st_size} bytes; a config file holds at most "
+                             f"{MAX_CONFIG_BYTES} bytes")
+        raw = path.read_bytes()
     except OSError as err:
-        raise InputError("config", f"{path}: cannot be read ({err.strerror})") from None
+        raise InputError(field, f"{path}: cannot be read ({err.strerror})") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise InputError(field, f"{path}: not UTF-8 text (a config file is TOML)") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(field, f"{path}: not valid TOML ({err})") from None
+    except RecursionError:
+        raise InputError(field, f"{path}: tables or arrays nested too deeply to be a config file") from None
 
 
 def load_parameters(path, base: ShoulderParameters | None = None) -> ShoulderParameters:
@@ -122,14 +136,25 @@ def load_parameters(path, base: ShoulderParameters | None = None) -> ShoulderPar
         raise InputError(f"{path}: {err.field}", err.problem) from None
 
 
-def save_parameters(params: ShoulderParameters, path, fe: FEParameters | None = None) -> None:
-    """Write every parameter (and, given ``fe``, the ``[fe]`` table) to a TOML file
-    (atomically)."""
-    path = Path(path)
+def shoulder3d_mapping(p) -> dict:
+    """The ``[shoulder3d]`` table of every 3D parameter (round-trips through the loader)."""
+    out = {f.name: getattr(p, f.name) for f in dataclasses.fields(p) if f.name != "muscles"}
+    out["muscles"] = {name: {k: list(v) if isinstance(v, tuple) else v for k, v in dataclasses.asdict(m).items()}
+                      for name, m in p.muscles.items()}
+    return out
+
+
+def config_text(params: ShoulderParameters, fe: FEParameters | None = None, shoulder3d=None) -> str:
+    """Every parameter as TOML: the 2D ones at the top level, ``[fe]`` and ``[shoulder3d]``."""
     data = parameters_to_mapping(params)
-    if fe is not None:
-        data["fe"] = dataclasses.asdict(fe)
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as fh:
-        tomli_w.dump(data, fh)
-    os.replace(tmp, path)
+    data["fe"] = dataclasses.asdict(fe or FEParameters())
+    if shoulder3d is not None:
+        data["shoulder3d"] = shoulder3d_mapping(shoulder3d)
+    return tomli_w.dumps(data)
+
+
+def save_parameters(params: ShoulderParameters, path, fe: FEParameters | None = None, shoulder3d=None) -> None:
+    """Write every parameter to a TOML file, atomically (replacing an existing file)."""
+    from .result_folder import write_file_atomically
+
+    write_file_atomically(path, config_text(params, fe, shoulder3d), force=True)

@@ -1,0 +1,15 @@
+"""Figures, drawn to files with matplotlib's Agg backend (imported only when drawing)."""
+
+from __future__ import annotations
+
+
+def backend_problem() -> str | None:
+    """Why figures cannot be drawn here (matplotlib does not import), or None."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot  # noqa: F401
+    except Exception as err:          # any failure of a third-party import is the environment's
+        return f"matplotlib cannot draw figures here ({type(err).__name__}: {err})"
+    return None

@@ -1,0 +1,212 @@
+"""A result folder is replaced whole or not at all.
+
+Every command writes into a fresh staging folder beside ``--out``; only when everything is
+written is the staging folder moved into place, with one rename when ``--out`` is new. An
+existing folder is replaced only with ``--force``, and then only the files a fecontact run
+wrote there (listed in its manifest, or named like fecontact's files) are dropped: any other
+file is moved into the new folder. A lock beside ``--out`` (created exclusively) stops two
+runs from writing the same folder. On any failure or interruption the staging folder is
+removed and ``--out`` is left as it was.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+from ..errors import InputError, OutputError
+
+MANIFEST = ".fecontact-manifest"
+"""The list of the files a run wrote, one relative path a line."""
+
+
+def output_path(out, field: str = "--out") -> Path:
+    """``out`` as a path, refusing the empty path and names that cannot hold results."""
+    text = str(out) if out is not None else ""
+    if not text.strip():
+        raise InputError(field, "an empty path is not allowed: name the folder to write")
+    path = Path(text)
+    if path.name in ("", ".", "..") or path.resolve() == Path.cwd().resolve():
+        raise InputError(field, f"{text!r} is the current folder or its parent: name a new or result folder")
+    return path
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+class Lock:
+    """An exclusively created lock file holding the owner's process id; a lock whose owner
+    is no longer running is taken over."""
+
+    def __init__(self, path: Path, field: str):
+        self.path, self.field, self.held = path, field, False
+
+    def acquire(self) -> None:
+        for _ in range(2):
+            try:
+                fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            except FileExistsError:
+                owner = self._owner()
+                if owner is not None and _pid_alive(owner):
+                    raise InputError(self.field, f"{self.path.parent / self.path.name[1:-5]} is being written "
+                                     f"by another fecontact run (process {owner}); wait for it or choose "
+                                     "another folder") from None
+                self.path.unlink(missing_ok=True)          # stale: its owner is gone
+                continue
+            except OSError as err:
+                raise OutputError(self.path.parent, f"cannot create a lock there ({err.strerror})") from None
+            with os.fdopen(fd, "w") as f:
+                f.write(str(os.getpid()))
+            self.held = True
+            return
+        raise InputError(self.field, f"cannot lock {self.path}")
+
+    def _owner(self) -> int | None:
+        try:
+            return int(self.path.read_text().strip() or 0) or None
+        except (OSError, ValueError):
+            return None
+
+    def release(self) -> None:
+        if self.held:
+            self.path.unlink(missing_ok=True)
+            self.held = False
+
+
+def previous_files(out: Path, known) -> set[str]:
+    """The entries of ``out`` a fecontact run wrote: its manifest's, or fecontact's names."""
+    manifest = out / MANIFEST
+    names = set(known)
+    if manifest.is_file():
+        with contextlib.suppress(OSError, UnicodeDecodeError):
+            names |= {line.split("/", 1)[0] for line in manifest.read_text().splitlines() if line.strip()}
+    names.add(MANIFEST)
+    return {n for n in names if (out / n).exists() or (out / n).is_symlink()}
+
+
+class ResultFolder:
+    """Context manager: ``with ResultFolder(out, names, force) as staging:`` write the
+    results into ``staging``; they replace ``out`` when the block ends normally.
+
+    Parameters
+    ----------
+    out : path
+        The result folder (``--out``).
+    names : iterable of str
+        The files (and folders) the command writes; a folder holding any of them, or a
+        manifest, holds results.
+    force : bool
+        Replace existing results (``--force``).
+    field : str
+        The option named in messages.
+    """
+
+    def __init__(self, out, names, force: bool = False, field: str = "--out"):
+        self.out = output_path(out, field)
+        self.names, self.force, self.field = tuple(names), force, field
+        self.lock = Lock(self.out.parent / f".{self.out.name}.lock", field)
+        self.staging: Path | None = None
+
+    def check(self) -> None:
+        """Refuse before anything is computed: a file in the way, or results without --force."""
+        out = self.out
+        if out.exists() and not out.is_dir():
+            raise InputError(self.field, f"{out} exists and is not a folder")
+        if out.is_dir() and not self.force:
+            existing = sorted(previous_files(out, self.names))
+            if existing:
+                raise InputError(self.field, f"{out} already holds results ({existing[0]}); "
+                                 "choose another folder or pass --force to replace them")
+
+    def __enter__(self) -> Path:
+        self.check()
+        try:
+            self.out.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise OutputError(self.out.parent, f"cannot create the folder ({err.strerror})") from None
+        self.lock.acquire()
+        try:
+            self.staging = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.", suffix=".partial",
+                                                 dir=self.out.parent))
+        except OSError as err:
+            self.lock.release()
+            raise OutputError(self.out.parent, f"cannot create a staging folder ({err.strerror})") from None
+        return self.staging
+
+    def __exit__(self, kind, error, trace) -> None:
+        try:
+            if kind is None:
+                self._commit()
+        finally:
+            if self.staging is not None and self.staging.exists():
+                shutil.rmtree(self.staging, ignore_errors=True)
+            self.lock.release()
+        if isinstance(error, OSError) and not isinstance(error, OutputError):
+            raise OutputError(self._user_path(error.filename), error.strerror or str(error)) from None
+
+    def _user_path(self, filename) -> Path:
+        """A staging path as the user knows it (inside ``--out``)."""
+        if filename and self.staging is not None:
+            with contextlib.suppress(ValueError):
+                return self.out / Path(filename).relative_to(self.staging)
+        return Path(filename) if filename else self.out
+
+    def _commit(self) -> None:
+        assert self.staging is not None
+        staging, out = self.staging, self.out
+        written = sorted(str(p.relative_to(staging)) for p in staging.rglob("*") if p.is_file())
+        try:
+            (staging / MANIFEST).write_text("\n".join(written) + "\n")
+            if not out.exists():
+                os.rename(staging, out)
+                return
+            self._replace(staging, out)
+        except OSError as err:
+            raise OutputError(self._user_path(err.filename), err.strerror or str(err)) from None
+
+    def _replace(self, staging: Path, out: Path) -> None:
+        """Swap the staging folder in; carry over every entry a fecontact run did not write."""
+        ours = previous_files(out, self.names)
+        new = {p.name for p in staging.iterdir()}
+        foreign = [p for p in out.iterdir() if p.name not in ours and p.name not in new]
+        old = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".old", dir=out.parent))
+        old.rmdir()
+        os.rename(out, old)
+        os.rename(staging, out)
+        for p in foreign:
+            os.rename(old / p.name, out / p.name)
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def write_file_atomically(path, text: str, force: bool = False, field: str = "--out") -> Path:
+    """One file (``config --out FILE``), written beside itself and renamed into place."""
+    target = output_path(path, field)
+    if target.is_dir():
+        raise InputError(field, f"{target} is a folder: name the file to write")
+    if target.exists() and not force:
+        raise InputError(field, f"{target} exists; pass --force to overwrite it")
+    tmp = None
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".partial", dir=target.parent)
+        tmp = Path(name)
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, target)
+        tmp = None
+    except OSError as err:
+        raise OutputError(target, err.strerror or str(err)) from None
+    finally:
+        if tmp is not None:
+            tmp.unlink(missing_ok=True)
+    return target
