@@ -1,0 +1,156 @@
+"""A result folder is replaced whole or not at all: interrupted, failing and concurrent runs
+leave the previous result as it was, --force drops only what fecontact wrote, and every
+failure ends with one line and a documented exit code."""
+
+import errno
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+from fecontact.cli.main import main
+from fecontact.io.result_folder import MANIFEST, ResultFolder
+
+SWEEP = ["sweep", "--model", "algebraic", "--no-figures", "--step", "5"]
+
+
+def run(argv, capsys):
+    code = main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def snapshot(folder):
+    return {p.relative_to(folder): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def leftovers(parent):
+    return [p.name for p in parent.iterdir() if p.name.endswith((".partial", ".old", ".lock", ".tmp"))]
+
+
+@pytest.fixture
+def previous(tmp_path, capsys):
+    out = tmp_path / "r"
+    assert run(SWEEP + ["--out", str(out)], capsys)[0] == 0
+    return out, snapshot(out)
+
+
+def test_force_replaces_fecontact_files_and_keeps_foreign_ones(tmp_path, capsys, previous):
+    out, _ = previous
+    (out / "notes.txt").write_text("mine")
+    (out / "translation.png").write_bytes(b"stale")         # from an earlier articular-contact run
+    code, _, _ = run(SWEEP + ["--hand-mass", "2", "--out", str(out), "--force"], capsys)
+    assert code == 0
+    names = {p.name for p in out.iterdir()}
+    assert "notes.txt" in names and (out / "notes.txt").read_text() == "mine"
+    assert "translation.png" not in names                  # a fecontact file this run did not write
+    assert (out / MANIFEST).read_text().split() == sorted(n for n in names if n not in ("notes.txt", MANIFEST))
+    assert leftovers(tmp_path) == []
+
+
+def test_without_force_an_existing_result_is_refused(tmp_path, capsys, previous):
+    out, before = previous
+    code, _, err = run(SWEEP + ["--out", str(out)], capsys)
+    assert code == 2 and err.count("\n") == 1 and "--force" in err
+    assert snapshot(out) == before
+
+
+def test_a_write_failure_leaves_the_previous_result(tmp_path, capsys, previous, monkeypatch):
+    out, before = previous
+
+    def full_disk(path, *args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
+    monkeypatch.setattr("fecontact.cli.outputs.write_table", full_disk)
+    code, _, err = run(SWEEP + ["--out", str(out), "--force"], capsys)
+    assert code == 4 and err.count("\n") == 1 and "No space left" in err
+    assert ".partial" not in err and str(out / "sweep.csv") in err       # the path the user knows
+    assert snapshot(out) == before and leftovers(tmp_path) == []
+
+
+def test_interrupt_during_the_computation(tmp_path, capsys, previous, monkeypatch):
+    out, before = previous
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+    monkeypatch.setattr("fecontact.studies.sweep.solve_algebraic", interrupted)
+    code, _, err = run(SWEEP + ["--out", str(out), "--force"], capsys)
+    assert code == 130 and "interrupted" in err and err.count("\n") == 1
+    assert snapshot(out) == before and leftovers(tmp_path) == []
+
+
+def test_sigterm_of_a_real_run_exits_143_and_writes_nothing(tmp_path):
+    out = tmp_path / "ac"
+    proc = subprocess.Popen([sys.executable, "-m", "fecontact", "sweep", "--out", str(out)], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)                                   # inside the articular-contact sweep
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143 and "Traceback" not in err and err.strip().count("\n") == 0
+    assert not out.exists() and leftovers(tmp_path) == []
+
+
+def test_concurrent_runs_on_one_folder(tmp_path, capsys):
+    out = tmp_path / "r"
+    folder = ResultFolder(out, ("sweep.csv",))
+    with folder:                                       # a first run holds the folder
+        code, _, err = run(SWEEP + ["--out", str(out)], capsys)
+    assert code == 2 and "another fecontact run" in err
+    assert [p.name for p in out.iterdir()] == [MANIFEST]    # only what the first run wrote
+    assert leftovers(tmp_path) == []
+
+
+def test_a_stale_lock_is_taken_over(tmp_path, capsys):
+    out = tmp_path / "r"
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    (tmp_path / ".r.lock").write_text(str(dead.pid))
+    assert run(SWEEP + ["--out", str(out)], capsys)[0] == 0
+    assert leftovers(tmp_path) == []
+
+
+def test_two_real_runs_at_once(tmp_path):
+    """One writes, the other is refused or finds the result there: never both 'written'."""
+    out = tmp_path / "r"
+    results = []
+
+    def one(label):
+        p = subprocess.run([sys.executable, "-m", "fecontact", "sweep", "--model", "bs", "--to", "20",
+                            "--no-figures", "--out", str(out)], cwd=tmp_path, capture_output=True, text=True)
+        results.append(p.returncode)
+    threads = [threading.Thread(target=one, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert sorted(results) == [0, 2]
+    assert (out / "sweep.csv").exists() and leftovers(tmp_path) == []
+
+
+@pytest.mark.parametrize("out", ["", "."])
+def test_out_must_name_a_folder(tmp_path, capsys, monkeypatch, out):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(SWEEP + ["--out", out], capsys)
+    assert code == 2 and err.startswith("fecontact: error: --out:")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_config_into_a_folder_is_refused_and_leaves_nothing(tmp_path, capsys):
+    (tmp_path / "d").mkdir()
+    code, _, err = run(["config", "--out", str(tmp_path / "d"), "--force"], capsys)
+    assert code == 2 and "is a folder" in err
+    assert [p.name for p in tmp_path.iterdir()] == ["d"] and not any((tmp_path / "d").iterdir())
+
+
+def test_closed_output_stream(tmp_path):
+    """``fecontact ... | head -0``: one line on stderr, exit 4, the result written."""
+    read, write = os.pipe()
+    os.close(read)
+    proc = subprocess.run([sys.executable, "-m", "fecontact"] + SWEEP + ["--out", str(tmp_path / "r")],
+                          stdout=write, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    os.close(write)
+    assert proc.returncode == 4 and "Traceback" not in proc.stderr and "closed" in proc.stderr
+    assert (tmp_path / "r" / "sweep.csv").exists()
