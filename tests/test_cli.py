@@ -11,9 +11,9 @@ import pytest
 
 from fecontact.cli.main import main
 from fecontact.cli.outputs import SWEEP_FILES
-from fecontact.io.result_folder import MANIFEST
 from fecontact.core.joint_force import BASE_COLUMNS, columns_for
 from fecontact.io.files import read_table
+from fecontact.io.result_folder import MANIFEST
 
 
 def run(argv, capsys):
@@ -27,8 +27,8 @@ def test_sweep_writes_table_json_figures(tmp_path, capsys):
     code, stdout, _ = run(["sweep", "--model", "algebraic", "--from", "1", "--to", "180",
                            "--step", "1", "--out", str(out)], capsys)
     assert code == 0 and "peak F_GH" in stdout
-    assert sorted(p.name for p in out.iterdir()) == sorted(set(SWEEP_FILES) - {"fields.pvd", "fields", "translation.png"}
-                                                           | {MANIFEST})
+    expected = set(SWEEP_FILES) - {"fields.pvd", "fields", "translation.png"} | {MANIFEST}
+    assert sorted(p.name for p in out.iterdir()) == sorted(expected)
     header = (out / "sweep.csv").read_text().splitlines()[0].split(",")
     assert header == columns_for("algebraic") == BASE_COLUMNS
     table = read_table(out / "sweep.csv")
@@ -75,7 +75,7 @@ BAD = [
     (["--ratio", "MD=0"], "muscles.MD.ratio"),
     (["--deficient", "SS,XY"], "--deficient: unknown muscle 'XY'"),
     (["--deficient", "MD"], "deficient: 'MD' cannot be deficient"),
-    (["--hand-mass", "-2"], "--hand-mass: -2 is outside the allowed range [0, inf)"),
+    (["--hand-mass", "-2"], "--hand-mass: -2 is outside the allowed range [0, 50]"),
     (["--from", "-5"], "--from: -5 deg is outside the allowed range [0, 180]"),
     (["--to", "200"], "--to: 200 deg is outside the allowed range [0, 180]"),
     (["--step", "0"], "--step: 0 deg not allowed"),

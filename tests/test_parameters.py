@@ -39,7 +39,7 @@ def test_invalid_scalars_name_the_field(change, field):
 
 def test_invalid_muscles():
     p = ShoulderParameters()
-    with pytest.raises(InputError, match=r"muscles.SS.ratio.*allowed range \[0, inf\)"):
+    with pytest.raises(InputError, match=r"muscles.SS.ratio.*allowed range \[0, 10\]"):
         p.with_ratios(SS=-0.1)
     with pytest.raises(InputError, match="muscles.MD.ratio"):
         p.with_ratios(MD=0.0)                                  # also: all ratios zero

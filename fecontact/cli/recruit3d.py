@@ -3,15 +3,21 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
 from .._version import __version__
+from ..core import checks
 from ..errors import InputError
 from . import options
 
 FILES = ("recruit3d.csv", "recruit3d.json", "recruit3d.png")
+MOVEMENT_SECONDS = 10.0
+"""The longest of the paper's movements, rounded up."""
+BYTES_PER_FRAME = 8 << 10
+"""What a frame of a 3D run keeps (geometry, forces, table row), rounded up."""
 
 
 def add(sub) -> None:
@@ -39,8 +45,9 @@ def movement(name: str, step: float | None, cols, field: str = "--movement"):
     if Path(name).suffix.lower() in (".mot", ".csv"):
         return read_motion(name, columns=cols, field=field)
     step = 0.01 if step is None else step
-    if not step > 0:
-        raise InputError("--step", f"{step:g} s not allowed: the step must be > 0 s")
+    if not (math.isfinite(step) and step > 0):
+        raise InputError("--step", f"{step:g} s not allowed: the step must be a number > 0 s")
+    checks.fits_in_memory("--step", MOVEMENT_SECONDS / step, BYTES_PER_FRAME, f"{step:g} s gives frames")
     return paper_movement(name, step)
 
 

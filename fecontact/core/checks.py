@@ -4,6 +4,7 @@ names the field and the allowed range."""
 from __future__ import annotations
 
 import math
+import os
 from numbers import Real
 
 from ..errors import InputError
@@ -22,11 +23,55 @@ def number(field: str, value, *, low=-math.inf, high=math.inf, low_open=False,
     return v
 
 
-def point(field: str, value) -> tuple[float, float]:
-    """A plane point given as two finite numbers."""
-    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
-        raise InputError(field, f"expected two coordinates [x, y] in mm, got {value!r}")
-    return (number(f"{field}[0]", value[0]), number(f"{field}[1]", value[1]))
+COORDINATE_LIMIT_MM = 1000.0
+"""No point of a shoulder model lies a metre from the joint."""
+HAND_MASS_LIMIT_KG = 50.0
+"""The heaviest handheld load the models are asked about (their studies go to 10 kg)."""
+RATIO_LIMIT = 10.0
+"""r_K = F_K / F_MD; the published ratios are at most 1."""
+
+
+def point(field: str, value, dim: int = 2) -> tuple[float, ...]:
+    """A point given as ``dim`` finite numbers (mm), each within +-1 m of the joint."""
+    names = {2: "two coordinates [x, y]", 3: "three coordinates [x, y, z]"}[dim]
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != dim:
+        raise InputError(field, f"expected {names} in mm, got {value!r}")
+    lim = COORDINATE_LIMIT_MM
+    return tuple(number(f"{field}[{k}]", value[k], low=-lim, high=lim) for k in range(dim))
+
+
+def distinct(field: str, a, b) -> None:
+    """Two points of one muscle must differ: a muscle of zero length has no line of action."""
+    if math.dist(a, b) < 1e-6:
+        raise InputError(field, f"{list(b)} is the muscle's other end: a muscle needs a length > 0")
+
+
+def physical_memory_bytes() -> int:
+    """This machine's memory (8 GiB where it cannot be read)."""
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE")) * int(os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return 8 << 30
+
+
+def fits_in_memory(field: str, count: float, bytes_each: float, what: str, fraction: float = 0.5) -> None:
+    """Refuse, before allocating, a request whose memory would exceed ``fraction`` of the
+    machine's, with the estimate in the message."""
+    need, have = count * bytes_each, physical_memory_bytes()
+    if not math.isfinite(need) or need > fraction * have:
+        most = int(fraction * have / bytes_each)
+        raise InputError(field, f"{what}: {count:.3g} of them would need about {_size(need)}, more than "
+                         f"{fraction:.0%} of this machine's {_size(have)}; allowed: at most {most:.3g}")
+
+
+def _size(n: float) -> str:
+    if not math.isfinite(n):
+        return "unbounded memory"
+    for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
+        if n < 1024 or unit == "PiB":
+            return f"{n:.3g} {unit}"
+        n /= 1024
+    return f"{n:.3g} EiB"
 
 
 def choice(field: str, value, allowed):

@@ -7,6 +7,8 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..core import checks
 
 
@@ -70,9 +72,28 @@ class FEParameters:
             "newton_max_iter": dict(low=1, high=1000), "min_increment_deg": pos,
         }
         checks.frozen_numbers(self, spec, integers=("newton_max_iter",))
+        self._check_size()
         if self.articular_radius_mm <= self.head_radius_mm:
             raise checks.InputError("articular_radius_mm", f"{self.articular_radius_mm:g} must exceed "
                                     f"head_radius_mm ({self.head_radius_mm:g})")
+
+    def unknowns_estimate(self) -> tuple[float, float]:
+        """(cartilage, cable) unknowns, roughly: the layer's arc times its thickness over the
+        element area, two unknowns a node; chains of about 150 mm each, three a node."""
+        arc = 2.0 * np.radians(self.rim_angle_deg) * self.articular_radius_mm
+        layer = max(self.cartilage_mid_mm, 1.0) * 2.0
+        nodes = (arc / self.mesh_size_mm + 1.0) * (layer / self.mesh_size_mm + 1.0)
+        return 2.0 * nodes, 2 * 3.0 * 150.0 / self.cable_element_mm
+
+    def _check_size(self) -> None:
+        """Refuse meshes whose sparse factorisation would not fit: its memory grows about
+        like n log n (nested dissection in 2D); 2 kB per unknown and log2 level, rounded up."""
+        layer, cables = self.unknowns_estimate()
+        n = layer + cables
+        field = "fe.mesh_size_mm" if layer >= cables else "fe.cable_element_mm"
+        value = self.mesh_size_mm if layer >= cables else self.cable_element_mm
+        checks.fits_in_memory(field, n, 2048.0 * np.log2(max(n, 2.0)),
+                              f"{value:g} mm gives finite-element unknowns")
 
     def replace(self, **changes) -> FEParameters:
         return dataclasses.replace(self, **changes)

@@ -36,9 +36,10 @@ class Muscle2D:
 
     def checked(self, name: str) -> Muscle2D:
         f = f"muscles.{name}"
-        origin = checks.point(f"{f}.origin_mm", self.origin_mm)
-        insertion = checks.point(f"{f}.insertion_mm", self.insertion_mm)
-        ratio = checks.number(f"{f}.ratio", self.ratio, low=0.0)
+        o, i = checks.point(f"{f}.origin_mm", self.origin_mm), checks.point(f"{f}.insertion_mm", self.insertion_mm)
+        origin, insertion = (o[0], o[1]), (i[0], i[1])
+        checks.distinct(f"{f}.insertion_mm", origin, insertion)
+        ratio = checks.number(f"{f}.ratio", self.ratio, low=0.0, high=checks.RATIO_LIMIT)
         if name == REFERENCE_MUSCLE and ratio != 1.0:
             raise InputError(f"{f}.ratio", f"{ratio:g} not allowed: {REFERENCE_MUSCLE} is the "
                              "reference muscle, its ratio is 1 by definition")
@@ -89,7 +90,8 @@ class ShoulderParameters:
     def __post_init__(self):
         object.__setattr__(self, "muscles", checks.muscle_set(self.muscles, MUSCLES))
         pos = dict(low=0.0, low_open=True)
-        checks.frozen_numbers(self, {"arm_mass_kg": pos, "arm_com_mm": pos, "hand_mass_kg": dict(low=0.0),
+        checks.frozen_numbers(self, {"arm_mass_kg": pos, "arm_com_mm": pos,
+                                     "hand_mass_kg": dict(low=0.0, high=checks.HAND_MASS_LIMIT_KG),
                                      "hand_distance_mm": pos, "rhythm": pos, "gravity_m_s2": pos,
                                      "body_weight_N": pos})
 

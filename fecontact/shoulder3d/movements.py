@@ -82,32 +82,94 @@ def read_motion(path, columns=("plane_elv", "shoulder_elv", "axial_rot"), every:
     return from_angles(Path(path).stem, t, np.radians(deg) * np.array([1.0, -1.0, 1.0]))
 
 
-def read_angles(path, columns, every: int = 1, field: str = "--movement") -> tuple[np.ndarray, np.ndarray]:
-    """(time s, the named columns (n, len(columns)) as written) of a .mot or CSV file."""
-    path = Path(path)
+MAX_MOTION_BYTES = 64 << 20
+"""A motion file of an hour at 1 kHz holds a few tens of MB; beyond 64 MiB it is not one."""
+MIN_TIME_STEP_S = 1e-6
+"""Frames closer than a microsecond make the finite-difference accelerations meaningless."""
+
+
+def _motion_lines(path: Path, field: str) -> list[str]:
+    """The file's lines: UTF-8 (a byte-order mark allowed), text, of a sane size."""
     try:
-        text = path.read_text().splitlines()
+        if not path.is_file():
+            raise InputError(field, f"{path}: {'no such file' if not path.exists() else 'not a regular file'}")
+        if path.stat().st_size > MAX_MOTION_BYTES:
+            raise InputError(field, f"{path}: {path.stat().st_size} bytes; a motion file holds at most "
+                             f"{MAX_MOTION_BYTES} bytes")
+        raw = path.read_bytes()
     except OSError as err:
         raise InputError(field, f"{path}: cannot be read ({err.strerror})") from None
-    start = 0
-    for k, line in enumerate(text):
-        if line.strip().lower() == "endheader":
-            start = k + 1
-            break
-    sep = "," if path.suffix.lower() == ".csv" else None
-    header = text[start].replace(",", " ").split() if sep else text[start].split()
+    if b"\0" in raw:
+        raise InputError(field, f"{path}: a binary file, not a motion (.mot or CSV text)")
+    try:
+        return raw.decode("utf-8-sig").splitlines()
+    except UnicodeDecodeError as err:
+        raise InputError(field, f"{path}: not UTF-8 text (byte {err.start})") from None
+
+
+def _header(lines: list[str], path: Path, field: str, sep) -> tuple[int, list[str]]:
+    """(index of the header row, its column names): after 'endheader' in a .mot file."""
+    start = next((k + 1 for k, line in enumerate(lines) if line.strip().lower() == "endheader"), 0)
+    while start < len(lines) and not lines[start].strip():
+        start += 1
+    if start >= len(lines):
+        raise InputError(field, f"{path}: no header row with the column names (the file is empty)")
+    header = [c.strip() for c in (lines[start].split(sep) if sep else lines[start].split())]
     if "time" not in header:
-        raise InputError(field, f"{path}: no 'time' column (found {', '.join(header[:6])}...)")
+        raise InputError(field, f"{path}: no 'time' column in the header (found {', '.join(header[:6])})")
+    return start, header
+
+
+def _rows(lines: list[str], start: int, header: list[str], path: Path, field: str, sep) -> np.ndarray:
+    """Every data row: as many finite numbers as the header has columns (row numbers are the
+    file's, counted from 1)."""
+    rows = []
+    for k in range(start + 1, len(lines)):
+        if not lines[k].strip():
+            continue
+        cells = [c.strip() for c in (lines[k].split(sep) if sep else lines[k].split())]
+        if len(cells) != len(header):
+            raise InputError(field, f"{path}: row {k + 1} has {len(cells)} values, the header {len(header)}")
+        try:
+            values = [float(c) for c in cells]
+        except ValueError:
+            bad = next(c for c in cells if not _is_float(c))
+            raise InputError(field, f"{path}: row {k + 1}: {bad!r} is not a number") from None
+        if not all(np.isfinite(values)):
+            raise InputError(field, f"{path}: row {k + 1}: {', '.join(cells)} holds a value that is not finite")
+        rows.append(values)
+    if len(rows) < 3:
+        raise InputError(field, f"{path}: {len(rows)} data rows; a motion needs at least 3 (for accelerations)")
+    return np.array(rows)
+
+
+def _is_float(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def read_angles(path, columns, every: int = 1, field: str = "--movement") -> tuple[np.ndarray, np.ndarray]:
+    """(time s, the named columns (n, len(columns)) as written) of a .mot or CSV file, checked
+    whole before any frame is computed: encoding, header, row lengths, finite numbers and
+    strictly increasing times; every message names the row."""
+    path = Path(path)
+    lines = _motion_lines(path, field)
+    sep = "," if path.suffix.lower() == ".csv" else None
+    start, header = _header(lines, path, field, sep)
     missing = [c for c in columns if c not in header]
     if missing:
         raise InputError("--columns", f"{path}: no column {missing[0]!r}; found {', '.join(header)}")
-    try:
-        data = np.array([[float(v) for v in (row.split(",") if sep else row.split())]
-                         for row in text[start + 1:] if row.strip()])
-    except ValueError as err:
-        raise InputError(field, f"{path}: not numeric data ({err})") from None
+    data = _rows(lines, start, header, path, field, sep)
+    t_all = data[:, header.index("time")]
+    dt = np.diff(t_all)
+    if np.any(dt < MIN_TIME_STEP_S):
+        k = int(np.argmax(dt < MIN_TIME_STEP_S))
+        raise InputError(field, f"{path}: time must increase by at least {MIN_TIME_STEP_S:g} s from row to "
+                         f"row; data rows {k + 1} and {k + 2} have {t_all[k]:g} and {t_all[k + 1]:g} s")
     data = data[::every]
-    t = data[:, header.index("time")]
-    if len(t) < 3 or np.any(np.diff(t) <= 0):
-        raise InputError(field, f"{path}: time must increase over at least 3 rows")
-    return t, np.column_stack([data[:, header.index(c)] for c in columns])
+    if len(data) < 3:
+        raise InputError(field, f"{path}: every {every}-th row leaves {len(data)}; a motion needs at least 3")
+    return data[:, header.index("time")], np.column_stack([data[:, header.index(c)] for c in columns])

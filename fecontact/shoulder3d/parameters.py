@@ -37,16 +37,13 @@ class Muscle3D:
         r = checks.number(f"{f}.wrap_radius_mm", self.wrap_radius_mm, low=0.0, low_open=True)
         pts = []
         for label in ("insertion_mm", "origin_mm"):
-            v = getattr(self, label)
-            if isinstance(v, (str, bytes)) or not hasattr(v, "__len__") or len(v) != 3:
-                raise InputError(f"{f}.{label}", f"expected three coordinates [x, y, z] in mm, got {v!r}")
-            p = (checks.number(f"{f}.{label}[0]", v[0]), checks.number(f"{f}.{label}[1]", v[1]),
-                 checks.number(f"{f}.{label}[2]", v[2]))
+            p = checks.point(f"{f}.{label}", getattr(self, label), dim=3)
             if math.hypot(*p) <= r:
                 raise InputError(f"{f}.{label}", f"{list(p)} lies inside the wrap sphere of radius {r:g} mm: "
                                  "the muscle cannot wrap (it must lie outside the sphere)")
             pts.append(p)
-        return Muscle3D(pcsa, pts[0], pts[1], r)
+        checks.distinct(f"{f}.origin_mm", pts[0], pts[1])
+        return Muscle3D(pcsa, (pts[0][0], pts[0][1], pts[0][2]), (pts[1][0], pts[1][1], pts[1][2]), r)
 
 
 def _table1() -> dict[str, Muscle3D]:
@@ -89,7 +86,7 @@ class Shoulder3DParameters:
         checks.frozen_numbers(self, {
             "arm_weight_N": pos, "arm_com_m": pos, "inertia_long": dict(low=0.0),
             "inertia_transverse": dict(low=0.0), "stress_limit_N_cm2": pos, "rhythm": pos,
-            "gravity_m_s2": pos, "hand_mass_kg": dict(low=0.0), "hand_distance_m": pos,
+            "gravity_m_s2": pos, "hand_mass_kg": dict(low=0.0, high=checks.HAND_MASS_LIMIT_KG), "hand_distance_m": pos,
             "body_weight_N": pos, "glenoid_inferior_deg": dict(low=-45.0, high=45.0),
             "glenoid_posterior_deg": dict(low=-45.0, high=45.0)})
 

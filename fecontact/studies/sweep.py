@@ -11,6 +11,7 @@ import time
 import numpy as np
 
 from .._version import __version__
+from ..core import checks
 from ..core.joint_force import columns_for
 from ..errors import InputError
 from ..result import StudyResult
@@ -20,6 +21,8 @@ from ..shoulder2d.muscle_lines import wrap_switch_angle
 from ..shoulder2d.parameters import ShoulderParameters, parameters_to_mapping
 
 MODELS = ("algebraic", "bs", "ac")
+BYTES_PER_ANGLE = 16 << 10
+"""What an angle of a finite-element sweep keeps (state, outputs, table row), rounded up."""
 SWEEP_FILES = ("sweep.csv", "sweep.json", "summary.txt", "forces.png", "contact_angle.png", "translation.png",
                "fields.pvd")
 
@@ -34,8 +37,9 @@ def sweep_angles(start: float, stop: float, step: float) -> np.ndarray:
         raise InputError("--step", f"{step:g} deg not allowed: the step must be > 0 deg")
     if start > stop:
         raise InputError("--from", f"{start:g} deg is above --to ({stop:g} deg): the sweep must go upwards")
-    n = int(math.floor((stop - start) / step + 1e-9)) + 1
-    return start + step * np.arange(n)
+    n = math.floor((stop - start) / step + 1e-9) + 1
+    checks.fits_in_memory("--step", n, BYTES_PER_ANGLE, f"{step:g} deg from {start:g} to {stop:g} deg gives angles")
+    return start + step * np.arange(int(n))
 
 
 def run_sweep(model: str, params: ShoulderParameters, angles, fe: FEParameters | None = None,
