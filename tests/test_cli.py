@@ -70,9 +70,9 @@ def test_config_file_and_config_command(tmp_path, capsys):
 
 BAD = [
     (["--ratio", "XX=1"], "--ratio: unknown muscle 'XX'"),
-    (["--ratio", "SS=-1"], "muscles.SS.ratio"),
+    (["--ratio", "SS=-1"], "--ratio: -1 is outside the allowed range [0, 10]"),
     (["--ratio", "SS"], "expected NAME=VALUE"),
-    (["--ratio", "MD=0"], "muscles.MD.ratio"),
+    (["--ratio", "MD=0"], "--ratio: 0 not allowed: MD is the reference muscle"),
     (["--deficient", "SS,XY"], "--deficient: unknown muscle 'XY'"),
     (["--deficient", "MD"], "deficient: 'MD' cannot be deficient"),
     (["--hand-mass", "-2"], "--hand-mass: -2 is outside the allowed range [0, 50]"),

@@ -182,3 +182,27 @@ def test_registry_holds_every_formulation_once():
     assert [n for n in FORMULATIONS if REGISTRY[n].has_convex(two_d=False)] == [
         "none", "point", "circle", "ellipse", "conditional", "planar"]
     assert REGISTRY["polynomial"].has_convex(two_d=True) and not REGISTRY["curve"].has_convex(two_d=True)
+
+
+def test_convex_path_that_stops_short_falls_back_to_the_nonlinear_one():
+    """Clarabel stops at MaxIterations on a few frames of the slow abduction with the
+    ellipse; under path 'auto' those frames are solved by SLSQP, and the solution is
+    feasible: equilibrium, bounds and the ellipse."""
+    from fecontact.shoulder3d.movements import paper_movement
+    from fecontact.shoulder3d.parameters import Shoulder3DParameters
+    from fecontact.studies.stability3d import frame_problems, run_stability_3d
+
+    p, motion, st = Shoulder3DParameters(), paper_movement("slow", 0.01), Stability("ellipse")
+    res = run_stability_3d(p, motion, st)
+    assert res.success
+    frames = res.parts["frames"]
+    fallen = [k for k, f in enumerate(frames) if "convex path stopped" in f.message]
+    assert len(fallen) >= 5 and all(frames[k].path == "nonlinear" for k in fallen)
+    _, probs = frame_problems(p, motion)
+    for k in fallen:
+        prob, fr = probs[k], frames[k]
+        F, m = fr.x[:prob.m], fr.x[prob.m:]
+        assert np.allclose(prob.W @ F + m, prob.Q, atol=1e-6 * max(1.0, np.abs(prob.Q).max()))
+        assert np.all(F >= -1e-7) and np.all(F <= prob.fmax * (1 + 1e-9))
+        c, v = prob.glenoid_force(F)
+        assert ((v[0] / 0.61) ** 2 + (v[1] / 0.34) ** 2) <= c * c * (1 + 1e-6)      # Hasan et al. 2025 ellipse

@@ -125,7 +125,10 @@ def shoulder_parameters(args):
     params = load_parameters(args.config) if args.config else ShoulderParameters()
     params = with_hand_mass(params, getattr(args, "hand_mass", None))
     if getattr(args, "ratio", None):
-        params = params.with_ratios(**dict(ratio(r) for r in args.ratio))
+        try:
+            params = params.with_ratios(**dict(ratio(r) for r in args.ratio))
+        except InputError as err:
+            raise renamed("--ratio", err) from None
     if getattr(args, "deficient", ""):
         params = params.with_deficient(muscle_list(args.deficient))
     return params

@@ -4,11 +4,14 @@ Orthoload task)."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from .._version import __version__
 from ..errors import InputError
 from ..stability.formulations import FORMULATIONS, Stability
+from ..stability.registry import REGISTRY
 from . import options
 from .recruit3d import movement
 
@@ -81,6 +84,10 @@ def _recruit_3d(args, st: Stability):
     if sum(a is not None for a in (args.movement, args.motion, args.task)) > 1:
         raise InputError("--movement", "give one of --movement, --motion, --task")
     base = options.shoulder3d_parameters(args.config)
+    if args.step is not None and (args.task is not None or args.motion is not None
+                                  or Path(args.movement or "").suffix.lower() in (".mot", ".csv")):
+        raise InputError("--step", "only for the paper's movements (--movement slow, rotation, fast, invivo) "
+                         "and --model 2d: a recorded motion keeps its own frames")
     if args.task is not None:
         from ..shoulder3d.orthoload import subject_parameters, task_motion
 
@@ -97,6 +104,8 @@ def run(args) -> int:
     from ..io.result_folder import ResultFolder
 
     st = stability(args)
+    if args.path == "convex" and not REGISTRY[st.name].has_convex(two_d=args.model == "2d"):
+        raise InputError("--path", f"{st.name} has no convex path in {args.model.upper()}; use auto or nonlinear")
     _, solve, (x_key, x_label, peak_key) = _recruit_2d(args, st) if args.model == "2d" else _recruit_3d(args, st)
     options.require_plotting()
     with ResultFolder(args.out, FILES, args.force) as staging:

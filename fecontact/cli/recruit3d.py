@@ -14,6 +14,7 @@ from ..errors import InputError
 from . import options
 
 FILES = ("recruit3d.csv", "recruit3d.json", "recruit3d.png")
+DEFAULT_STEP_S = 0.01
 MOVEMENT_SECONDS = 10.0
 """The longest of the paper's movements, rounded up."""
 BYTES_PER_FRAME = 8 << 10
@@ -30,7 +31,8 @@ def add(sub) -> None:
     r3.add_argument("--movement", default="slow", metavar="NAME|FILE", help="slow, rotation, fast, invivo or a file")
     options.add_hand_mass(r3, where="at 0.64 m")
     options.add_columns(r3)
-    r3.add_argument("--step", type=float, default=0.01, metavar="S", help="time step of the paper's movements (s)")
+    r3.add_argument("--step", type=float, default=DEFAULT_STEP_S, metavar="S",
+                    help="time step of the paper's movements (s, default 0.01)")
     r3.add_argument("--config", metavar="FILE.toml", help="its [shoulder3d] table overrides "
                     "Terrier et al. 2010 Table 1 "
                     "(scalars of Shoulder3DParameters and [shoulder3d.muscles.NAME] tables)")
@@ -57,6 +59,8 @@ def run(args) -> int:
     from ..shoulder3d.motion_run import run_motion
 
     p = options.with_hand_mass(options.shoulder3d_parameters(args.config), args.hand_mass)
+    if Path(args.movement).suffix.lower() in (".mot", ".csv") and args.step != DEFAULT_STEP_S:
+        raise InputError("--step", "only for the paper's movements: a motion file keeps its own frames")
     motion = movement(args.movement, args.step, options.columns(args))
     options.require_plotting()
     with ResultFolder(args.out, FILES, args.force) as staging:

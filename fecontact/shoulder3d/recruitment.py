@@ -149,6 +149,9 @@ def recruit_state(p: Shoulder3DParameters, s: ArmState, k: int) -> Frame:
     t0 = time.perf_counter()
     forces, status, bounded = null_space_recruitment(s.W[k], s.Q[k], p.pcsa, p.fmax)
     reaction = s.rest_reaction[k] - forces @ s.directions[k] if status == "ok" else np.full(3, np.nan)
+    if status == "ok" and not (np.all(np.isfinite(forces)) and np.all(np.isfinite(reaction))):
+        status = "not solved: the forces are not finite"
+        forces, reaction = np.full(len(forces), np.nan), np.full(3, np.nan)
     return Frame(success=status == "ok", message=status, forces=forces, solve_s=time.perf_counter() - t0,
                  reaction=reaction, Q=s.Q[k], W=s.W[k], bounded=bounded)
 

@@ -30,6 +30,10 @@ __all__ = ["FrameProblem", "StabilityFrame", "frame_columns", "objective", "solv
            "solve_nonlinear"]
 
 
+STOPPED_SHORT = ("MaxIterations", "MaxTime", "NumericalError", "InsufficientProgress")
+"""Clarabel's statuses that say nothing about feasibility: the nonlinear path takes over."""
+
+
 @dataclass
 class StabilityFrame(Result):
     """One frame: ``x`` (muscle forces in N, then reserve moments in N m), the forces and
@@ -157,15 +161,21 @@ def solve_frame(prob: FrameProblem, s: Stability, previous=None, path: str = "au
         raise ValueError(f"{s.name} has no convex path")
     if path in ("convex", "auto") and has_convex:
         (x, status, it), used = solve_convex(prob, s, two_d), "convex"
+        if x is None and path == "auto" and any(word in status for word in STOPPED_SHORT):
+            # the conic solver stopped short of an answer (it did not find the problem
+            # infeasible): the nonlinear path solves the same problem
+            convex_status = status
+            x, status, it2 = _nonlinear(prob, s, previous)
+            it, used, status = it + it2, "nonlinear", f"{status}, after the convex path stopped ({convex_status})"
     else:
         (x, status, it), used = _nonlinear(prob, s, previous), "nonlinear"
     elapsed = time.perf_counter() - t0
     m = prob.m
-    if x is None:
-        return StabilityFrame(success=False, message=f"infeasible or unsolved: {status}", nit=it,
-                              x=np.full(m + prob.k, np.nan), forces=np.full(m, np.nan),
-                              reserves=np.full(prob.k, np.nan), shear=np.full(prob.V.shape[0], np.nan),
-                              solve_s=elapsed, path=used)
+    if x is None or not np.all(np.isfinite(x)):
+        why = f"infeasible or unsolved: {status}" if x is None else "the solver returned values that are not finite"
+        return StabilityFrame(success=False, message=why, nit=it, x=np.full(m + prob.k, np.nan),
+                              forces=np.full(m, np.nan), reserves=np.full(prob.k, np.nan),
+                              shear=np.full(prob.V.shape[0], np.nan), solve_s=elapsed, path=used)
     c, v = prob.glenoid_force(x[:m])
     return StabilityFrame(success=True, message=status, nit=it, x=x, forces=x[:m], reserves=x[m:],
                           objective=objective(prob, s, x), compression=float(c), shear=v, solve_s=elapsed, path=used)
