@@ -49,7 +49,8 @@ def movement(name: str, step: float | None, cols, field: str = "--movement"):
     step = 0.01 if step is None else step
     if not (math.isfinite(step) and step > 0):
         raise InputError("--step", f"{step:g} s not allowed: the step must be a number > 0 s")
-    checks.fits_in_memory("--step", MOVEMENT_SECONDS / step, BYTES_PER_FRAME, f"{step:g} s gives frames")
+    checks.fits_in_memory("--step", MOVEMENT_SECONDS / step, BYTES_PER_FRAME, f"{step:g} s gives frames",
+                          lambda most: f"a step of at least {MOVEMENT_SECONDS / most:.3g} s")
     return paper_movement(name, step)
 
 

@@ -54,14 +54,17 @@ def physical_memory_bytes() -> int:
         return 8 << 30
 
 
-def fits_in_memory(field: str, count: float, bytes_each: float, what: str, fraction: float = 0.5) -> None:
+def fits_in_memory(field: str, count: float, bytes_each: float, what: str, allowed=None,
+                   fraction: float = 0.5) -> None:
     """Refuse, before allocating, a request whose memory would exceed ``fraction`` of the
-    machine's, with the estimate in the message."""
+    machine's, with the estimate in the message; ``allowed(most)`` says what the largest
+    count that fits means for the field (default: the count itself)."""
     need, have = count * bytes_each, physical_memory_bytes()
     if not math.isfinite(need) or need > fraction * have:
         most = int(fraction * have / bytes_each)
+        limit = allowed(most) if allowed else f"at most {most:.3g}"
         raise InputError(field, f"{what}: {count:.3g} of them would need about {_size(need)}, more than "
-                         f"{fraction:.0%} of this machine's {_size(have)}; allowed: at most {most:.3g}")
+                         f"{fraction:.0%} of this machine's {_size(have)}; allowed: {limit}")
 
 
 def _size(n: float) -> str:

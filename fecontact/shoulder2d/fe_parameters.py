@@ -90,10 +90,11 @@ class FEParameters:
         like n log n (nested dissection in 2D); 2 kB per unknown and log2 level, rounded up."""
         layer, cables = self.unknowns_estimate()
         n = layer + cables
-        field = "fe.mesh_size_mm" if layer >= cables else "fe.cable_element_mm"
+        field = "mesh_size_mm" if layer >= cables else "cable_element_mm"
         value = self.mesh_size_mm if layer >= cables else self.cable_element_mm
         checks.fits_in_memory(field, n, 2048.0 * np.log2(max(n, 2.0)),
-                              f"{value:g} mm gives finite-element unknowns")
+                              f"{value:g} mm gives finite-element unknowns",
+                              lambda most: f"at most {most:.3g} unknowns (an element a few times larger)")
 
     def replace(self, **changes) -> FEParameters:
         return dataclasses.replace(self, **changes)

@@ -38,7 +38,8 @@ def sweep_angles(start: float, stop: float, step: float) -> np.ndarray:
     if start > stop:
         raise InputError("--from", f"{start:g} deg is above --to ({stop:g} deg): the sweep must go upwards")
     n = math.floor((stop - start) / step + 1e-9) + 1
-    checks.fits_in_memory("--step", n, BYTES_PER_ANGLE, f"{step:g} deg from {start:g} to {stop:g} deg gives angles")
+    checks.fits_in_memory("--step", n, BYTES_PER_ANGLE, f"{step:g} deg from {start:g} to {stop:g} deg gives angles",
+                          lambda most: f"a step of at least {(stop - start) / max(most - 1, 1):.3g} deg")
     return start + step * np.arange(int(n))
 
 
@@ -59,19 +60,16 @@ def run_sweep(model: str, params: ShoulderParameters, angles, fe: FEParameters |
     else:
         fe = fe or FEParameters()
         sweep, built = _fe_sweep(model, params, fe, angles, progress)
-        table = sweep.table(params.body_weight_N, angles)
+        table = sweep.table(params.body_weight_N, angles) or unsolved_table(model, params, angles)
         parts = {"model": built, "sweep": sweep}
         below = getattr(built, "no_equilibrium_below", None)
         extra = {"success": sweep.success, "message": sweep.message, "failed_at_deg": sweep.failed_at,
                  "no_equilibrium_below_deg": below,
-                 "unsolved_deg": [float(a) for a, c in zip(table["alpha_deg"], table["converged"]) if not c]
-                 if table else [float(a) for a in angles],
+                 "unsolved_deg": [float(a) for a, c in zip(table["alpha_deg"], table["converged"]) if not c],
                  "only_known_limits": _only_known_limits(table, below, params),
                  "total_newton_iterations": sweep.nit,
                  "fe_parameters": dataclasses.asdict(fe),
-                 "max_stabilization_force_N": float(max(table.get("stabilization_max_N", [0.0]).max(),
-                                                        table.get("adaptive_stabilization_max_N", [0.0]).max()))
-                 if table else 0.0}
+                 "max_stabilization_force_N": _largest(table, ("stabilization_max_N", "adaptive_stabilization_max_N"))}
     wall = time.perf_counter() - t0
     meta = {
         "model": model,
@@ -92,6 +90,23 @@ def run_sweep(model: str, params: ShoulderParameters, angles, fe: FEParameters |
     meta.update(extra)
     return StudyResult(bool(meta["success"]), str(meta["message"]), int(extra.get("total_newton_iterations", 0)),
                        {"solve": wall}, model, table, parts, meta)
+
+
+def _largest(table: dict, keys) -> float:
+    """The largest finite value of some columns (0 where there is none)."""
+    values = [v for k in keys if k in table for v in np.asarray(table[k], dtype=float) if np.isfinite(v)]
+    return float(max(values, default=0.0))
+
+
+def unsolved_table(model: str, params: ShoulderParameters, angles) -> dict:
+    """The table of a sweep where no angle converged: every requested angle a row with
+    converged = 0 and NaN values."""
+    a = np.asarray(angles, dtype=float)
+    gh, st = params.split_abduction(a)
+    table = {c: np.full(len(a), np.nan) for c in columns_for(model)}
+    table.update(alpha_deg=a, alpha_gh_deg=gh, alpha_st_deg=st, iterations=np.zeros(len(a)),
+                 converged=np.zeros(len(a)))
+    return table
 
 
 SLACK_SIN = 0.01    # |sin alpha| below this: the load moment vanishes and every muscle is slack
