@@ -1,4 +1,4 @@
-"""The articular-contact model (AC) against the algebraic model and seed 001's pattern of
+"""The articular-contact model (AC) against the algebraic model and Terrier et al. 2008's pattern of
 humeral translation; equilibrium of the free humerus; the low-angle non-equilibrium; the
 massive tear stopped by the MD wrap circle reaching the MD origin."""
 
@@ -9,6 +9,7 @@ from fecontact import ShoulderParameters, solve_algebraic
 from fecontact.shoulder2d.fe_model import ShoulderFE
 
 P = ShoulderParameters()
+P_THICKNESS_MM = 25.0                         # the default out-of-plane thickness (FEParameters)
 ANGLES = np.array([3.0, 10.0, 30.0, 60.0, 90.0, 120.0, 160.0])
 
 
@@ -59,6 +60,22 @@ def test_contact_force_balances_every_other_force_on_the_humerus(healthy):
         # the rest of the residual at the head centre is what the glenoid must supply
         assert np.allclose(others, row["F_GH"], rtol=1e-8, atol=1e-8 * np.linalg.norm(row["F_GH"]))
         assert row["max_pressure_MPa"] > 0 and row["contact_width_mm"] > 0
+
+
+def test_pressures_times_their_areas_add_up_to_the_contact_force(healthy):
+    """sum p_i A_i n_i over the articular nodes (A_i: tributary length times the
+    out-of-plane thickness, n_i from the head centre to the node) is the force of the
+    glenoid on the humerus, and the peak pressure is the largest p_i."""
+    model, sweep, _ = healthy
+    layer = model.cartilage
+    for row, u in zip(sweep.rows, sweep.states):
+        x = model.system.state(u, model.step(row["alpha_deg"])).x
+        nodes = x[layer.contact.pts] - x[model.centre]
+        normals = nodes / np.linalg.norm(nodes, axis=1)[:, None]
+        p = row["pressure_profile"]
+        area = layer.tributary * P_THICKNESS_MM
+        assert np.allclose(-(p * area) @ normals, row["F_GH"], rtol=1e-9, atol=1e-9 * np.linalg.norm(row["F_GH"]))
+        assert row["max_pressure_MPa"] == p.max()
 
 
 def test_no_equilibrium_at_the_lowest_angles_is_reported():

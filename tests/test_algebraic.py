@@ -185,3 +185,14 @@ def test_removing_a_muscle_changes_only_what_it_should(a, name):
     muscles = lambda res: (res.muscle_forces[0, :, None] * res.lines.direction[0]).sum(axis=0)  # noqa: E731
     assert np.allclose(full.F_GH[0] + muscles(full), cut.F_GH[0] + muscles(cut), rtol=1e-10, atol=1e-9)
     assert np.allclose(cross(cut.lines.point[0], cut.lines.direction[0]), arms)
+
+
+def test_the_middle_deltoid_column_and_the_ratios_of_table_a1():
+    """F_MD is the middle deltoid's force, and every other muscle follows it by its Table A1
+    ratio (AD 0.8, PD 0.2, SS, SC and IS 0.5)."""
+    res = solve_algebraic(ShoulderParameters(), np.array([30.0, 60.0, 90.0]))
+    assert np.array_equal(res.F_MD, res.table()["F_MD_N"])
+    table = res.table()
+    for name, r in {"AD": 0.8, "PD": 0.2, "SS": 0.5, "SC": 0.5, "IS": 0.5}.items():
+        assert np.allclose(table[f"F_{name}_N"], r * res.F_MD, rtol=1e-14)
+    assert np.all(res.F_MD > 0)

@@ -91,3 +91,16 @@ def test_ratio_as_function_of_the_step():
     assert jacobian_error(system, u, 3.0) < 1e-6
     st = system.state(u, 3.0)
     assert uel.pair_forces(st)[0] == pytest.approx(0.3 * uel.captor_force(st.x), rel=1e-14)
+
+
+@pytest.mark.parametrize("tension_only", [False, True])
+def test_truss_force_is_ea_strain(tension_only):
+    """N = EA (L - L0) / L0 from the end points alone; a slack tension-only element
+    carries nothing, a compressed ordinary one pushes."""
+    ps = PointSet()
+    a, b, c = ps.add_fixed((0.0, 0.0)), ps.add_fixed((3.0, 4.0)), ps.add_fixed((0.0, 2.0))
+    ps.freeze()
+    x = ps.positions(np.zeros(0))
+    bars = Truss([a, a], [b, c], [4.0, 2.5], [100.0, 80.0], tension_only=tension_only)
+    taut, slack = 100.0 * (5.0 - 4.0) / 4.0, 80.0 * (2.0 - 2.5) / 2.5
+    assert bars.axial_forces(x) == pytest.approx([taut, 0.0 if tension_only else slack], rel=1e-14)

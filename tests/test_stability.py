@@ -206,3 +206,14 @@ def test_convex_path_that_stops_short_falls_back_to_the_nonlinear_one():
         assert np.all(F >= -1e-7) and np.all(F <= prob.fmax * (1 + 1e-9))
         c, v = prob.glenoid_force(F)
         assert ((v[0] / 0.61) ** 2 + (v[1] / 0.34) ** 2) <= c * c * (1 + 1e-6)      # Hasan et al. 2025 ellipse
+
+
+def test_published_perimeters_and_penalty_weight():
+    """The defaults are Hasan et al. 2025's values, written here as literals so that a
+    change of a default cannot pass by changing its own reference."""
+    s = Stability()
+    assert (s.circle_limit, s.ellipse_si, s.ellipse_ap, s.u, s.reserve_weight) == (0.5, 0.61, 0.34, 3.0, 10.0)
+    assert (s.glenoid_height_mm, s.glenoid_depth_mm) == (40.0, 2.0)
+    prob = problems_3d()[3]
+    fr = solve_frame(prob, Stability("circle", reserve_weight=10.0))
+    assert fr.success and fr.r_sc <= 0.5 + 1e-6

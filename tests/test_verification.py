@@ -66,3 +66,27 @@ def test_shipped_mesh_is_the_generated_one():
 
     shipped = load_mesh(Path(__file__).parents[1] / "meshes" / "glenoid_cartilage_0.7mm.vtu")
     assert np.allclose(shipped.p, cartilage_mesh(0.7).p)
+
+
+def test_newton_backtracks_a_step_that_would_blow_the_residual_up():
+    """R(u) = u^3 - 1 from u = 0.1: the full Newton step lands near 33 (residual 3.7e4);
+    the line search keeps the residual within its growth limit and still converges."""
+    import numpy as np
+
+    from fecontact.fe.assembly import DofMap, System
+    from fecontact.fe.contribution import DofTerms
+    from fecontact.fe.points import PointSet
+    from fecontact.fe.solver import NewtonOptions, newton
+
+    class Cubic:
+        def terms(self, st):
+            u = st.u[0]
+            return DofTerms(np.array([0]), np.array([u**3 - 1.0]), np.array([0]), np.array([0]),
+                            np.array([3.0 * u * u]))
+
+    dm = DofMap()
+    dm.add("u", 1)
+    opts = NewtonOptions(atol=1e-12, max_iter=60)
+    res = newton(System(dm, PointSet(), [Cubic()]), np.array([0.1]), None, opts)
+    assert res.success and abs(res.x[0] - 1.0) < 1e-12
+    assert max(res.residuals) <= opts.accept_growth * res.residuals[0]

@@ -71,7 +71,9 @@ def subject_parameters(base: Shoulder3DParameters | None = None) -> Shoulder3DPa
 def read_forces(path) -> tuple[np.ndarray, np.ndarray]:
     """(time s, force (n, 3) in the glenoid frame Xg, Yg, Zg) of an Orthoload force file."""
     rows = []
-    for line in open(path):
+    with open(path) as lines:
+        text = lines.read().splitlines()
+    for line in text:
         parts = line.split()
         if len(parts) >= 10:
             try:
