@@ -87,3 +87,19 @@ def test_hand_load_and_deficiency():
         alg = solve_algebraic(p, angles).table()
         assert relative_difference(bs["F_MD_N"], alg["F_MD_N"]).max() < 1e-4
         assert relative_difference(bs["F_GH_N"], alg["F_GH_N"]).max() < 1e-4
+
+
+def test_a_ratio_schedule_drives_the_ratio_element():
+    """Angle-dependent ratios: the FE muscle forces follow the schedule at every angle, and
+    match the algebraic model run with that angle's ratios."""
+    def schedule(alpha_deg):
+        return np.array([1.0, 0.8, 0.2, 0.3 + 0.004 * alpha_deg, 0.5, 0.4])
+
+    angles = np.array([30.0, 60.0, 90.0])
+    t = ShoulderFE(P, ratio_schedule=schedule).sweep(angles).table(P.body_weight_N)
+    for k, a in enumerate(angles):
+        r = schedule(a)
+        forces = np.array([t[f"F_{m}_N"][k] for m in MUSCLES])
+        assert np.allclose(forces / forces[0], r, rtol=1e-12)
+        alg = solve_algebraic(P.with_ratios(**dict(zip(MUSCLES[1:], r[1:]))), [a]).table()
+        assert relative_difference(t["F_GH_N"][k], alg["F_GH_N"])[0] < 1e-4

@@ -93,6 +93,8 @@ def _recruit_3d(args, st: Stability):
 
         motion, p = task_motion(args.task), subject_parameters(base)
     else:
+        if args.motion is not None and Path(args.motion).suffix.lower() not in (".mot", ".csv"):
+            raise InputError("--motion", f"{args.motion!r}: expected an OpenSim .mot or a .csv motion file")
         name = args.motion or args.movement or "slow"
         motion, p = movement(name, args.step, cols, "--motion" if args.motion else "--movement"), base
     p = options.with_hand_mass(p, args.hand_mass)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import contextlib
 import os
 import shutil
+import signal
 import tempfile
 from pathlib import Path
 
@@ -94,6 +95,21 @@ def previous_files(out: Path, known) -> set[str]:
     return {n for n in names if (out / n).exists() or (out / n).is_symlink()}
 
 
+@contextlib.contextmanager
+def _signals_held():
+    """SIGINT and SIGTERM wait (they are delivered after the block) where the platform allows."""
+    held = {signal.SIGINT, signal.SIGTERM}
+    try:
+        previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    except (AttributeError, ValueError, OSError):
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
 class ResultFolder:
     """Context manager: ``with ResultFolder(out, names, force) as staging:`` write the
     results into ``staging``; they replace ``out`` when the block ends normally.
@@ -167,10 +183,11 @@ class ResultFolder:
         written = sorted(str(p.relative_to(staging)) for p in staging.rglob("*") if p.is_file())
         try:
             (staging / MANIFEST).write_text("\n".join(written) + "\n")
-            if not out.exists():
-                os.rename(staging, out)
-                return
-            self._replace(staging, out)
+            with _signals_held():                 # the renames are not to be cut in two
+                if not out.exists():
+                    os.rename(staging, out)
+                    return
+                self._replace(staging, out)
         except OSError as err:
             raise OutputError(self._user_path(err.filename), err.strerror or str(err)) from None
 

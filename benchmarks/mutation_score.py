@@ -1,0 +1,179 @@
+"""Mutation testing of the physics: realistic one-line mutants of the kernel and the models,
+each run against the tests that should catch it; prints every mutant, whether the tests
+killed it, and the kill rate.
+
+Each mutant is applied to a copy of the package in a temporary folder (the working tree is
+never touched) and its tests run with that copy first on the path.
+
+Run: python benchmarks/mutation_score.py [--jobs 2] [--only NAME]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+KERNEL = ["tests/test_fe_components.py", "tests/test_kernel_properties.py", "tests/test_verification.py",
+          "fecontact/fe"]
+BS = ["tests/test_bs.py", "tests/test_algebraic.py"]
+AC = ["tests/test_ac.py"]
+STABILITY = ["tests/test_stability.py", "tests/test_orthoload.py"]
+THREE_D = ["tests/test_recruitment3d.py"]
+
+# (name, file, the line as it is, the mutant, tests)
+MUTANTS = [
+    ("pressure without thickness", "fecontact/shoulder2d/cartilage.py",
+     "return st.u[self.contact.mult] / (self.tributary * self.thickness_mm)",
+     "return st.u[self.contact.mult] / self.tributary", AC),
+    ("F_MD reads the AD column", "fecontact/shoulder2d/algebraic.py",
+     "return self.muscle_forces[:, 0]", "return self.muscle_forces[:, 1]", BS),
+    ("circle perimeter 0.6", "fecontact/stability/formulations.py",
+     "circle_limit: float = 0.5", "circle_limit: float = 0.6", STABILITY),
+    ("tension-only switch inverted", "fecontact/fe/truss.py", "taut = n > 0.0", "taut = n < 0.0", KERNEL),
+    ("line search disabled", "fecontact/fe/solver.py",
+     "if np.isfinite(n_t) and (n_t < opt.accept_growth * merit0 or n_t <= opt.atol):", "if True:", KERNEL),
+    ("truss stiffness EA/L0 halved", "fecontact/fe/truss.py",
+     "k = self.EA / self.rest_length", "k = 0.5 * self.EA / self.rest_length", KERNEL),
+    ("geometric stiffness sign", "fecontact/fe/_blocks.py",
+     'return (tension / length)[:, None, None] * (EYE - np.einsum("mi,mj->mij", e, e))',
+     'return -(tension / length)[:, None, None] * (EYE - np.einsum("mi,mj->mij", e, e))', KERNEL),
+    ("contact gap sign", "fecontact/fe/contact.py", "return d / r[:, None], r, r - self.radius",
+     "return d / r[:, None], r, self.radius - r", KERNEL),
+    ("contact force on the centre", "fecontact/fe/contact.py",
+     "force_pts=np.concatenate([self.pts, c]), force=np.concatenate([-f, f]),",
+     "force_pts=np.concatenate([self.pts, c]), force=np.concatenate([-f, 0 * f]),", KERNEL),
+    ("captor without rest length", "fecontact/fe/ratio_element.py",
+     "return float(self.kc * (chord(x, self.c1, self.c2)[1][0] - self.lc0))",
+     "return float(self.kc * chord(x, self.c1, self.c2)[1][0])", KERNEL),
+    ("isochoric exponent", "fecontact/fe/materials.py",
+     "return 2.0 * self.c10 * j ** (-2.0 / 3.0) * (F - i1 / 3.0 * inv_t2(F))",
+     "return 2.0 * self.c10 * j ** (-1.0 / 3.0) * (F - i1 / 3.0 * inv_t2(F))", KERNEL),
+    ("volumetric pressure halved", "fecontact/fe/materials.py",
+     "return self.bulk_modulus * (j - 1.0)", "return 0.5 * self.bulk_modulus * (j - 1.0)", KERNEL),
+    ("mean dilatation unweighted", "fecontact/fe/continuum.py",
+     "theta = (j * self.dx).sum(axis=1) / self.volume", "theta = j.mean(axis=1)", KERNEL),
+    ("rigid-point Jacobian sign", "fecontact/fe/points.py",
+     "jac[:, 0, 2] = -s * sx - c * sy", "jac[:, 0, 2] = s * sx - c * sy", KERNEL),
+    ("rotation curvature dropped", "fecontact/fe/points.py",
+     "return -rs * (self.dofs[:, 2] >= 0)[:, None]", "return 0 * rs", KERNEL),
+    ("gravity not turned with the scapula", "fecontact/shoulder2d/loads.py",
+     "return np.stack([-np.sin(alpha_st), -np.cos(alpha_st)], axis=-1)",
+     "return np.stack([np.sin(alpha_st), -np.cos(alpha_st)], axis=-1)", BS),
+    ("rhythm inverted", "fecontact/shoulder2d/parameters.py",
+     "gh = alpha * self.rhythm / (1.0 + self.rhythm)", "gh = alpha / (1.0 + self.rhythm)", BS),
+    ("contact angle sign", "fecontact/core/joint_force.py",
+     "return np.degrees(np.arctan2(-f[..., 1], f[..., 0]))", "return np.degrees(np.arctan2(f[..., 1], f[..., 0]))",
+     BS),
+    ("stability ratio on the magnitude", "fecontact/core/joint_force.py",
+     "return shear_ratio(f[..., 0], f[..., 1:2])", "return shear_ratio(np.linalg.norm(f, axis=-1), f[..., 1:2])",
+     BS),
+    ("glenoid compression sign", "fecontact/core/joint_force.py",
+     'return np.einsum("...i,...i->...", f, g[..., -1, :]), -np.einsum("...ij,...j->...i", g[..., :-1, :], f)',
+     'return -np.einsum("...i,...i->...", f, g[..., -1, :]), -np.einsum("...ij,...j->...i", g[..., :-1, :], f)',
+     STABILITY + THREE_D),
+    ("polynomial in per mille", "fecontact/stability/formulations.py",
+     "return np.polyval(c, b) / 100.0, np.polyval(np.polyder(c), b) / 100.0",
+     "return np.polyval(c, b) / 1000.0, np.polyval(np.polyder(c), b) / 1000.0", STABILITY),
+    ("cavity radius formula", "fecontact/stability/formulations.py",
+     "return (self.glenoid_height_mm**2 / 4 + self.glenoid_depth_mm**2) / (2 * self.glenoid_depth_mm)",
+     "return (self.glenoid_height_mm**2 / 4 + self.glenoid_depth_mm**2) / self.glenoid_depth_mm", STABILITY),
+    ("activations not squared", "fecontact/stability/problem.py",
+     "w = 2.0 / prob.fmax**2", "w = 2.0 / prob.fmax", STABILITY),
+    ("planar penalty gradient", "fecontact/stability/problem.py",
+     "return q, -2 * q / c, 2 * v / (c * c)", "return q, -q / c, 2 * v / (c * c)", STABILITY),
+    ("subject body weight", "fecontact/shoulder3d/orthoload.py", "BODY_WEIGHT_N = 830.0", "BODY_WEIGHT_N = 750.0",
+     STABILITY),
+    ("pseudo-inverse unweighted", "fecontact/shoulder3d/recruitment.py",
+     "Wplus = Einv @ W.T @ np.linalg.pinv(W @ Einv @ W.T, rcond=1e-10)",
+     "Wplus = W.T @ np.linalg.pinv(W @ W.T, rcond=1e-10)", THREE_D),
+    ("joint reaction sign of the muscles", "fecontact/shoulder3d/recruitment.py",
+     'reaction = s.rest_reaction[k] - forces @ s.directions[k] if status == "ok" else np.full(3, np.nan)',
+     'reaction = s.rest_reaction[k] + forces @ s.directions[k] if status == "ok" else np.full(3, np.nan)', THREE_D),
+    ("arm weight at the hand", "fecontact/shoulder2d/fe_parts.py",
+     "arm = ps.add_rigid((0.0, -p.arm_com_mm), ORIGIN, model.humerus)",
+     "arm = ps.add_rigid((0.0, -p.hand_distance_mm), ORIGIN, model.humerus)", BS),
+    ("abduction prescribed as the scapular part", "fecontact/shoulder2d/fe_parts.py",
+     "lambda step: step.alpha_gh)]", "lambda step: step.alpha_st)]", BS),
+    ("contact-width edge linear in p", "fecontact/shoulder2d/cartilage.py",
+     "s, q = self.arc_position, p**2", "s, q = self.arc_position, p", AC),
+    ("tributary length whole segments", "fecontact/shoulder2d/mesh.py",
+     "out[:-1] += seg / 2", "out[:-1] += seg", AC + KERNEL),
+    ("head force sign", "fecontact/shoulder2d/cartilage.py",
+     "return -self.contact.forces(st).sum(axis=0)", "return self.contact.forces(st).sum(axis=0)", AC),
+    ("ratio schedule ignored", "fecontact/shoulder2d/fe_parts.py",
+     "ratios = (model.params.ratios[1:] if schedule is None", "ratios = (model.params.ratios[1:] if True", BS + AC),
+    ("connector pulls the wrong way", "fecontact/fe/actuators.py",
+     "line.ps = np.concatenate([-e, e])", "line.ps = np.concatenate([e, -e])", KERNEL + BS),
+    ("moment weight in the convergence test", "fecontact/shoulder2d/fe_model.py",
+     "w[self.humerus[2]] = 1.0 / MOMENT_LENGTH_MM", "w[self.humerus[2]] = 1.0e-6", BS),
+]
+
+
+def copy_tree(dest: Path) -> None:
+    for name in ("fecontact", "tests", "examples", "meshes"):
+        shutil.copytree(ROOT / name, dest / name, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy2(ROOT / name, dest / name)
+
+
+def run_mutant(mutant) -> tuple[str, bool, float, str]:
+    """(name, killed, wall time, problem); a mutant with ``old == new`` is the control run."""
+    name, path, old, new, tests = mutant
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="fecontact-mutant-") as tmp:
+        dest = Path(tmp)
+        copy_tree(dest)
+        src = (dest / path).read_text()
+        if src.count(old) != 1:
+            return name, False, 0.0, f"the line is not found once in {path}: the mutant list is stale"
+        (dest / path).write_text(src.replace(old, new))
+        env = dict(os.environ, PYTHONPATH=str(dest), OPENBLAS_NUM_THREADS="1", MPLBACKEND="Agg")
+        proc = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests],
+                              cwd=dest, env=env, capture_output=True, text=True, timeout=1800)
+        where = subprocess.run([sys.executable, "-c", "import fecontact; print(fecontact.__file__)"], cwd=dest,
+                               env=env, capture_output=True, text=True).stdout
+        if not where.startswith(str(dest)):
+            return name, False, 0.0, f"the copy is not the package imported ({where.strip()})"
+        tail = proc.stdout.strip().splitlines()[-1:] if proc.returncode else []
+    return name, proc.returncode != 0, time.perf_counter() - t0, " ".join(tail)
+
+
+def controls() -> list:
+    """Every test selection on the unmutated copy: each must pass, or the kills mean nothing."""
+    groups = {tuple(m[4]) for m in MUTANTS}
+    line = "from ._version import __version__"
+    return [(f"control: {' '.join(g)}", "fecontact/__init__.py", line, line, list(g)) for g in sorted(groups)]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--only", default=None, help="run the mutants whose name contains this")
+    args = ap.parse_args()
+    mutants = [m for m in MUTANTS if args.only is None or args.only in m[0]]
+    t0 = time.perf_counter()
+    with ThreadPoolExecutor(args.jobs) as pool:
+        failed_controls = [r for r in pool.map(run_mutant, controls()) if r[1] or r[3]]
+        if failed_controls:
+            for name, _, _, problem in failed_controls:
+                print(f"FAILED {name}: {problem}")
+            sys.exit("the unmutated tests fail: fix them before scoring mutants")
+        results = list(pool.map(run_mutant, mutants))
+    killed = 0
+    for name, dead, wall, problem in results:
+        killed += dead
+        print(f"{'killed ' if dead else 'SURVIVED'} {name:45s} {wall:6.1f} s {problem}")
+    print(f"kill rate: {killed} of {len(results)} mutants ({100 * killed / max(len(results), 1):.0f} %), "
+          f"{time.perf_counter() - t0:.0f} s")
+
+
+if __name__ == "__main__":
+    main()
