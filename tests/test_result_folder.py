@@ -154,3 +154,13 @@ def test_closed_output_stream(tmp_path):
     os.close(write)
     assert proc.returncode == 4 and "Traceback" not in proc.stderr and "closed" in proc.stderr
     assert (tmp_path / "r" / "sweep.csv").exists()
+
+
+def test_a_result_folder_has_ordinary_permissions(tmp_path, capsys):
+    out = tmp_path / "r"
+    assert run(SWEEP + ["--out", str(out)], capsys)[0] == 0
+    mask = os.umask(0)
+    os.umask(mask)
+    assert out.stat().st_mode & 0o777 == 0o777 & ~mask
+    assert run(["config", "--out", str(tmp_path / "c.toml")], capsys)[0] == 0
+    assert (tmp_path / "c.toml").stat().st_mode & 0o777 == 0o666 & ~mask

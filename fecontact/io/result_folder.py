@@ -35,6 +35,12 @@ def output_path(out, field: str = "--out") -> Path:
     return path
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def _pid_alive(pid: int) -> bool:
     try:
         os.kill(pid, 0)
@@ -154,6 +160,7 @@ class ResultFolder:
         try:
             self.staging = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.", suffix=".partial",
                                                  dir=self.out.parent))
+            self.staging.chmod(0o777 & ~_umask())              # a folder like any other, not mkdtemp's 0700
         except OSError as err:
             self.lock.release()
             raise OutputError(self.out.parent, f"cannot create a staging folder ({err.strerror})") from None
@@ -217,6 +224,7 @@ def write_file_atomically(path, text: str, force: bool = False, field: str = "--
         target.parent.mkdir(parents=True, exist_ok=True)
         fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".partial", dir=target.parent)
         tmp = Path(name)
+        tmp.chmod(0o666 & ~_umask())
         with os.fdopen(fd, "w") as f:
             f.write(text)
         os.replace(tmp, target)
