@@ -82,14 +82,15 @@ def test_interrupt_during_the_computation(tmp_path, capsys, previous, monkeypatc
     assert snapshot(out) == before and leftovers(tmp_path) == []
 
 
-def test_sigterm_of_a_real_run_exits_143_and_writes_nothing(tmp_path):
+@pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_signal_to_a_real_run_writes_nothing(tmp_path, sig, code):
     out = tmp_path / "ac"
     proc = subprocess.Popen([sys.executable, "-m", "fecontact", "sweep", "--out", str(out)], cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(3.0)                                   # inside the articular-contact sweep
-    proc.send_signal(signal.SIGTERM)
+    proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 143 and "Traceback" not in err and err.strip().count("\n") == 0
+    assert proc.returncode == code and "Traceback" not in err and err.strip().count("\n") == 0
     assert not out.exists() and leftovers(tmp_path) == []
 
 
