@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 
 from ..core.muscles import MUSCLES, REFERENCE_MUSCLE
+from ..core.text_files import is_number
 from ..errors import InputError, OutputError
 
 EXIT_OK, EXIT_INPUT, EXIT_SOLVER, EXIT_OUTPUT = 0, 2, 3, 4
@@ -155,14 +156,6 @@ def fe_parameters(args):
     return load_fe_parameters(args.config) if args.config else None
 
 
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
 def numeric_values_as_options(argv: list[str]) -> list[str]:
     """``--from -inf`` as ``--from=-inf``: argparse reads a value starting with '-' that is
     not a plain negative number as an option; every option's value then gets its own check."""
@@ -170,7 +163,7 @@ def numeric_values_as_options(argv: list[str]) -> list[str]:
     while i < len(argv):
         token = argv[i]
         nxt = argv[i + 1] if i + 1 < len(argv) else ""
-        if token.startswith("--") and "=" not in token and nxt.startswith("-") and _is_number(nxt):
+        if token.startswith("--") and "=" not in token and nxt.startswith("-") and is_number(nxt):
             out.append(f"{token}={nxt}")
             i += 2
         else:

@@ -15,6 +15,7 @@ from pathlib import Path
 import tomli_w
 
 from ..core.muscles import MUSCLES
+from ..core.text_files import read_text_file
 from ..errors import InputError
 from ..shoulder2d.fe_parameters import FEParameters
 from ..shoulder2d.parameters import ShoulderParameters, parameters_to_mapping
@@ -106,19 +107,7 @@ def read_toml(path, field: str = "--config") -> dict:
     """Read a TOML file (UTF-8, a byte-order mark allowed); a missing, oversized, binary or
     malformed file raises InputError naming it."""
     path = Path(path)
-    try:
-        if not path.is_file():
-            raise InputError(field, f"{path}: {'no such file' if not path.exists() else 'not a regular file'}")
-        if path.stat().st_size > MAX_CONFIG_BYTES:
-            raise InputError(field, f"{path}: {path.stat().st_size} bytes; a config file holds at most "
-                             f"{MAX_CONFIG_BYTES} bytes")
-        raw = path.read_bytes()
-    except OSError as err:
-        raise InputError(field, f"{path}: cannot be read ({err.strerror})") from None
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise InputError(field, f"{path}: not UTF-8 text (a config file is TOML)") from None
+    text = read_text_file(path, field, MAX_CONFIG_BYTES, "a config file (TOML)")
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:

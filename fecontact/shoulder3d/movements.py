@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.text_files import is_number, read_text_file
 from ..errors import InputError
 
 
@@ -88,25 +89,6 @@ MIN_TIME_STEP_S = 1e-6
 """Frames closer than a microsecond make the finite-difference accelerations meaningless."""
 
 
-def _motion_lines(path: Path, field: str) -> list[str]:
-    """The file's lines: UTF-8 (a byte-order mark allowed), text, of a sane size."""
-    try:
-        if not path.is_file():
-            raise InputError(field, f"{path}: {'no such file' if not path.exists() else 'not a regular file'}")
-        if path.stat().st_size > MAX_MOTION_BYTES:
-            raise InputError(field, f"{path}: {path.stat().st_size} bytes; a motion file holds at most "
-                             f"{MAX_MOTION_BYTES} bytes")
-        raw = path.read_bytes()
-    except OSError as err:
-        raise InputError(field, f"{path}: cannot be read ({err.strerror})") from None
-    if b"\0" in raw:
-        raise InputError(field, f"{path}: a binary file, not a motion (.mot or CSV text)")
-    try:
-        return raw.decode("utf-8-sig").splitlines()
-    except UnicodeDecodeError as err:
-        raise InputError(field, f"{path}: not UTF-8 text (byte {err.start})") from None
-
-
 def _header(lines: list[str], path: Path, field: str, sep) -> tuple[int, list[str]]:
     """(index of the header row, its column names): after 'endheader' in a .mot file."""
     start = next((k + 1 for k, line in enumerate(lines) if line.strip().lower() == "endheader"), 0)
@@ -133,7 +115,7 @@ def _rows(lines: list[str], start: int, header: list[str], path: Path, field: st
         try:
             values = [float(c) for c in cells]
         except ValueError:
-            bad = next(c for c in cells if not _is_float(c))
+            bad = next(c for c in cells if not is_number(c))
             raise InputError(field, f"{path}: row {k + 1}: {bad!r} is not a number") from None
         if not all(np.isfinite(values)):
             raise InputError(field, f"{path}: row {k + 1}: {', '.join(cells)} holds a value that is not finite")
@@ -143,20 +125,12 @@ def _rows(lines: list[str], start: int, header: list[str], path: Path, field: st
     return np.array(rows)
 
 
-def _is_float(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
 def read_angles(path, columns, every: int = 1, field: str = "--movement") -> tuple[np.ndarray, np.ndarray]:
     """(time s, the named columns (n, len(columns)) as written) of a .mot or CSV file, checked
     whole before any frame is computed: encoding, header, row lengths, finite numbers and
     strictly increasing times; every message names the row."""
     path = Path(path)
-    lines = _motion_lines(path, field)
+    lines = read_text_file(path, field, MAX_MOTION_BYTES, "a motion file (.mot or CSV)").splitlines()
     sep = "," if path.suffix.lower() == ".csv" else None
     start, header = _header(lines, path, field, sep)
     missing = [c for c in columns if c not in header]

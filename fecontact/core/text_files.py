@@ -1,0 +1,37 @@
+"""Reading a user's text file (a config, a motion): a regular file of a sane size, UTF-8
+with an optional byte-order mark, not binary; every failure one InputError naming it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import InputError
+
+
+def read_text_file(path, field: str, max_bytes: int, what: str) -> str:
+    """The text of ``path`` (``what``: 'a config file', 'a motion file', for messages)."""
+    path = Path(path)
+    try:
+        if not path.is_file():
+            raise InputError(field, f"{path}: {'no such file' if not path.exists() else 'not a regular file'}")
+        size = path.stat().st_size
+        if size > max_bytes:
+            raise InputError(field, f"{path}: {size} bytes; {what} holds at most {max_bytes} bytes")
+        raw = path.read_bytes()
+    except OSError as err:
+        raise InputError(field, f"{path}: cannot be read ({err.strerror})") from None
+    if b"\0" in raw:
+        raise InputError(field, f"{path}: a binary file, not {what}")
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        raise InputError(field, f"{path}: not UTF-8 text (byte {err.start}), not {what}") from None
+
+
+def is_number(text: str) -> bool:
+    """Whether ``float(text)`` reads it (inf and nan included)."""
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
