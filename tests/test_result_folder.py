@@ -165,3 +165,11 @@ def test_a_result_folder_has_ordinary_permissions(tmp_path, capsys):
     assert out.stat().st_mode & 0o777 == 0o777 & ~mask
     assert run(["config", "--out", str(tmp_path / "c.toml")], capsys)[0] == 0
     assert (tmp_path / "c.toml").stat().st_mode & 0o777 == 0o666 & ~mask
+
+
+def test_a_symbolic_link_as_out_is_refused(tmp_path, capsys, previous):
+    out, before = previous
+    link = tmp_path / "link"
+    link.symlink_to(out)
+    code, _, err = run(SWEEP + ["--out", str(link), "--force"], capsys)
+    assert code == 2 and "symbolic link" in err and snapshot(out) == before

@@ -142,6 +142,8 @@ class ResultFolder:
     def check(self) -> None:
         """Refuse before anything is computed: a file in the way, or results without --force."""
         out = self.out
+        if out.is_symlink():
+            raise InputError(self.field, f"{out} is a symbolic link: name the folder itself")
         if out.exists() and not out.is_dir():
             raise InputError(self.field, f"{out} exists and is not a folder")
         if out.is_dir() and not self.force:
