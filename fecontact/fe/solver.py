@@ -91,6 +91,7 @@ def newton(system, u0, step, options: NewtonOptions | None = None,
         return _newton_result(u, False, "residual is not finite at the start", 0, hist, incs)
     for it in range(1, opt.max_iter + 1):
         kff = k[free][:, free].tocsc()
+        kff.eliminate_zeros()     # the fixed pattern's explicit zeros: SuperLU would factor them
         try:
             du = spla.spsolve(kff, -r[free])
         except RuntimeError as err:                       # exactly singular factor
