@@ -118,3 +118,7 @@ def test_contact_width_of_a_hertzian_profile():
     for mid, half in ((15.0, 6.3), (12.2, 8.55), (20.0, 4.1)):
         p = 2.0 * np.sqrt(np.clip(1 - ((s - mid) / half) ** 2, 0.0, None))
         assert layer.contact_width(p) == pytest.approx(2 * half, abs=0.15 * fe.mesh_size_mm)
+        # round-off multipliers of nodes that only touch, far from the loaded zone, are no load
+        noisy = p.copy()
+        noisy[[0, -1]] = 1e-12
+        assert layer.contact_width(noisy) == pytest.approx(layer.contact_width(p), abs=1e-12)

@@ -1,4 +1,4 @@
-"""Seed 000 (3D recruitment) against the paper: peak reactions of the four movements, the
+"""Terrier et al. 2010 (3D recruitment) against the paper: peak reactions of the four movements, the
 45-degree values with and without 2 kg, and the moment-arm signs. Writes a markdown table
 and the figures (moment arms, Fig. 3 style; muscle %Fmax and reaction %BW, Fig. 4 style).
 

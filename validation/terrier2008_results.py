@@ -148,7 +148,7 @@ def main(out: Path, quick: bool):
         ("F_GH at 10 kg (N)", "4000", f"{load_rows['max_F_GH_N'][-1]:.0f}", "algebraic model gives 3800 (Table A1)"),
         ("F_MD at 10 kg (N)", "1200", f"{load_rows['max_F_MD_N'][-1]:.0f}", "algebraic model gives 1160 (Table A1)"),
     ]
-    md = ["# Seed 001 results reproduced by fecontact", "",
+    md = ["# Terrier et al. 2008 results reproduced by fecontact", "",
           "| quantity | paper | fecontact | note |", "| --- | --- | --- | --- |"]
     md += [f"| {q} | {p} | {f} | {n} |" for q, p, f, n in rows]
     md += ["", "## Mesh convergence (AC, unloaded)", "", "| mesh (mm) | alpha (deg) | translation (mm) | peak pressure (MPa) | contact width (mm) |",

@@ -16,6 +16,15 @@ from ..fe.continuum import HyperelasticContinuum
 from ..fe.materials import NeoHookean
 from .mesh import LayerGeometry, cartilage_mesh, check_mesh, node_set, tributary_lengths
 
+LOADED_FRACTION = 1e-6
+"""Pressures below this fraction of the peak are round-off of touching nodes, not load."""
+
+
+def loaded(p) -> np.ndarray:
+    """Which nodal pressures carry load."""
+    p = np.asarray(p, dtype=float)
+    return p > LOADED_FRACTION * max(float(p.max(initial=0.0)), 0.0)
+
 
 @dataclass
 class CartilageLayer:
@@ -78,7 +87,10 @@ class CartilageLayer:
     def contact_width(self, p) -> float:
         """Arc length between the two edges of the loaded zone. Near an edge the pressure
         falls like a square root (Hertz), so p^2 is extrapolated linearly from the last two
-        loaded nodes to zero, the edge kept between the last loaded and first unloaded node."""
+        loaded nodes to zero, the edge kept between the last loaded and first unloaded node.
+        A node is loaded above ``LOADED_FRACTION`` of the peak: the multipliers of nodes that
+        only touch are round-off, not load."""
+        p = np.where(loaded(p), p, 0.0)
         on = np.nonzero(p > 0)[0]
         if on.size == 0:
             return 0.0
@@ -100,7 +112,7 @@ class CartilageLayer:
 
     def contact_outputs(self, st) -> dict:
         p = self.pressures(st)
-        on = p > 0
+        on = loaded(p)
         return {"max_pressure_MPa": float(p.max()), "contact_width_mm": self.contact_width(p),
                 "rim_contact": int(on[0] or on[-1]) * (1 if on[0] else -1),
                 "pressure_profile": p}
