@@ -8,9 +8,8 @@ Run: python benchmarks/bench_kernel.py
 import time
 
 import numpy as np
-import scipy.sparse.linalg as spla
 
-from fecontact.fe.solver import LoadPath, NewtonOptions, march
+from fecontact.fe.solver import LoadPath, NewtonOptions, march, newton_step
 from fecontact.studies.verification import cartilage_indentation, touching_start
 
 rows = []
@@ -26,7 +25,7 @@ for h in (0.7, 0.35, 0.175, 0.0875):
         t0 = time.perf_counter()
         r, k = S.assemble(u, 1.0)
         t1 = time.perf_counter()
-        spla.spsolve(k[f][:, f].tocsc(), -r[f])
+        newton_step(k, r, f)
         t2 = time.perf_counter()
         t_asm += t1 - t0
         t_sol += t2 - t1

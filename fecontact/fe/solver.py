@@ -56,6 +56,14 @@ def _newton_result(x, success: bool, message: str, nit: int, residuals=(), incre
                         increments=list(increments))
 
 
+def newton_step(k, r, free) -> np.ndarray:
+    """The Newton correction on the free unknowns: K_ff du = -R_f by sparse LU, without the
+    explicit zeros of the fixed pattern (SuperLU would factor them)."""
+    kff = k[free][:, free].tocsc()
+    kff.eliminate_zeros()
+    return spla.spsolve(kff, -r[free])
+
+
 def newton(system, u0, step, options: NewtonOptions | None = None,
            hooks: Callable[[np.ndarray], np.ndarray] | None = None) -> NewtonResult:
     """Solve ``system`` (see assembly.System) at load ``step`` from ``u0``; the fixed DOFs
@@ -90,10 +98,8 @@ def newton(system, u0, step, options: NewtonOptions | None = None,
     if not np.isfinite(norm):
         return _newton_result(u, False, "residual is not finite at the start", 0, hist, incs)
     for it in range(1, opt.max_iter + 1):
-        kff = k[free][:, free].tocsc()
-        kff.eliminate_zeros()     # the fixed pattern's explicit zeros: SuperLU would factor them
         try:
-            du = spla.spsolve(kff, -r[free])
+            du = newton_step(k, r, free)
         except RuntimeError as err:                       # exactly singular factor
             return _newton_result(u, False, f"singular Jacobian ({err})", it - 1, hist, incs)
         if not np.all(np.isfinite(du)):
