@@ -10,9 +10,7 @@ from pathlib import Path
 from .._version import __version__
 from ..core.joint_force import columns_for
 from ..io.files import write_json, write_table
-from ..io.reports import stability_markdown, sweep_summary, validation_markdown
 from ..result import StudyResult
-from ..shoulder3d.orthoload import TASKS
 
 SWEEP_FILES = ("sweep.csv", "sweep.json", "summary.txt", "forces.png", "contact_angle.png", "translation.png",
                "fields.pvd", "fields")
@@ -20,13 +18,18 @@ DEFICIENCY_FILES = ("deficiency.csv", "deficiency.png")
 LOAD_FILES = ("load.csv", "load.png")
 VALIDATION_FILES = ("validate.csv", "validate.md", "validate.json", "validate_forces.png", "validate_refinement.png")
 COUPLING_FILES = ("coupling.csv", "coupling_summary.csv", "coupling.png")
-STABILITY_FILES = (("stability_summary.csv", "stability_summary.md", "stability.json", "magnitude.png", "errors.png",
-                    "sensitivity.png") + tuple(f"direction_{t}.png" for t in TASKS)
-                   + tuple(f"frames_{t}.csv" for t in TASKS))
+def stability_files() -> tuple[str, ...]:
+    """The files of the stability study (per task: a direction figure and a frame table)."""
+    from ..shoulder3d.orthoload import TASKS
+
+    return (("stability_summary.csv", "stability_summary.md", "stability.json", "magnitude.png", "errors.png",
+             "sensitivity.png") + tuple(f"direction_{t}.png" for t in TASKS) + tuple(f"frames_{t}.csv" for t in TASKS))
 
 
 def save_sweep(out: Path, res: StudyResult, figures: bool = True) -> None:
     """sweep.csv, sweep.json, summary.txt and (optionally) the figures."""
+    from ..io.reports import sweep_summary
+
     model, table, meta = res.name, res.table() if res.columns else {}, res.meta
     t0 = time.perf_counter()
     if table:
@@ -65,6 +68,7 @@ def save_load(out: Path, res: StudyResult) -> None:
 
 
 def save_validation(out: Path, res: StudyResult) -> None:
+    from ..io.reports import validation_markdown
     from ..plotting.shoulder import plot_refinement, plot_validation
 
     write_table(out / "validate.csv", res.columns, list(res.columns))
@@ -89,6 +93,7 @@ def _frame_key(label: str) -> str:
 
 def save_stability_study(out: Path, res: StudyResult) -> None:
     """Summary table and report, per-frame tables and figures of the stability study."""
+    from ..io.reports import stability_markdown
     from ..plotting.stability import plot_directions, plot_errors, plot_magnitudes, plot_sensitivity
     from ..stability.formulations import Stability
     from ..studies.stability_study import SUMMARY_COLUMNS

@@ -11,7 +11,6 @@ import numpy as np
 from .._version import __version__
 from ..errors import InputError
 from ..stability.formulations import FORMULATIONS, Stability
-from ..stability.registry import REGISTRY
 from . import options
 from .recruit3d import movement
 
@@ -104,6 +103,7 @@ def _recruit_3d(args, st: Stability):
 def run(args) -> int:
     from ..io.files import write_json, write_table
     from ..io.result_folder import ResultFolder
+    from ..stability.registry import REGISTRY
 
     st = stability(args)
     if args.path == "convex" and not REGISTRY[st.name].has_convex(two_d=args.model == "2d"):

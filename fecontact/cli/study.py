@@ -89,7 +89,7 @@ def _stability(args) -> int:
 
     def echo(task, label, row):
         print(f"  {task:9s} {label:26s} RMSE {row['rmse_BW_pct']:6.1f} %BW, {row['task_s']:5.2f} s", flush=True)
-    with ResultFolder(args.out, outputs.STABILITY_FILES, args.force) as staging:
+    with ResultFolder(args.out, outputs.stability_files(), args.force) as staging:
         res = run_study(tuple(tasks), not args.no_sensitivity, echo, args.every, params=subject)
         outputs.save_stability_study(staging, res)
     for t, r in outputs.best_rows(res.parts["rows"], tasks).items():
