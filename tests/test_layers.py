@@ -142,3 +142,16 @@ def test_functions_are_small():
                 if n > MAX_FUNCTION_LINES:
                     long.append(f"{path.relative_to(PACKAGE)}:{node.lineno} {node.name} ({n} lines)")
     assert not long, long
+
+
+def test_the_command_line_starts_without_the_heavy_imports():
+    """matplotlib, the conic and QP solvers and scipy's optimisers load only when a command
+    needs them (fecontact --version or a bad option answer at once)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, fecontact.cli.main; "
+            "print(sorted(m for m in ('matplotlib', 'clarabel', 'qpsolvers', 'scipy.optimize', 'skfem') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
