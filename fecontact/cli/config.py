@@ -18,7 +18,7 @@ def run(args) -> int:
     from ..io.result_folder import write_file_atomically
 
     params = options.shoulder_parameters(args)
-    text = config_text(params, options.fe_parameters(args), options.shoulder3d_config(args))
+    text = config_text(params, options.fe_parameters(args), options.shoulder3d_parameters(args.config))
     path = write_file_atomically(args.out, text, args.force)
     print(f"parameters written to {path}")
     return options.EXIT_OK

@@ -144,11 +144,6 @@ def shoulder3d_parameters(config):
     return load_3d_parameters(config) if config else Shoulder3DParameters()
 
 
-def shoulder3d_config(args):
-    """The 3D parameters of ``--config``, validated (for ``config`` to write them back)."""
-    return shoulder3d_parameters(args.config)
-
-
 def fe_parameters(args):
     """The [fe] table of the config file (None: the defaults)."""
     from ..io.config import load_fe_parameters

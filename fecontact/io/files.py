@@ -1,9 +1,5 @@
-"""Writing results: the CSV table, JSON metadata and the output-folder guard.
-
-Files are written to a temporary name and moved into place, so an interrupted run never
-leaves a half-written table; a folder that already holds results is only overwritten on
-request.
-"""
+"""Writing results: the CSV table and the JSON metadata, each written to a temporary name
+and moved into place (the folder as a whole is handled by ``result_folder``)."""
 
 from __future__ import annotations
 
@@ -13,31 +9,6 @@ import os
 from pathlib import Path
 
 import numpy as np
-
-from ..errors import InputError
-
-
-def prepare_output(out_dir, names, force: bool = False) -> Path:
-    """Check that ``out_dir`` may receive the files ``names``: it is not a file, and it
-    holds none of them unless ``force``. Creates nothing (call :func:`ensure_dir` once
-    the results exist)."""
-    out = Path(out_dir)
-    if out.exists() and not out.is_dir():
-        raise InputError("--out", f"{out} exists and is not a folder")
-    existing = [n for n in names if (out / n).exists()]
-    if existing and not force:
-        raise InputError("--out", f"{out} already holds results ({existing[0]}); "
-                         "choose another folder or pass --force to overwrite")
-    return out
-
-
-def ensure_dir(out_dir) -> Path:
-    out = Path(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise InputError("--out", f"{out}: cannot create the folder ({err.strerror})") from None
-    return out
 
 
 def _atomic_write_text(path: Path, text: str) -> None:
