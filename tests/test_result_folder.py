@@ -173,3 +173,24 @@ def test_a_symbolic_link_as_out_is_refused(tmp_path, capsys, previous):
     link.symlink_to(out)
     code, _, err = run(SWEEP + ["--out", str(link), "--force"], capsys)
     assert code == 2 and "symbolic link" in err and snapshot(out) == before
+
+
+def test_a_failure_inside_creates_no_folder_above_out(tmp_path, capsys, monkeypatch):
+    from fecontact.errors import InputError
+
+    def refused(*args, **kwargs):
+        raise InputError("alpha", "refused inside the run")
+    monkeypatch.setattr("fecontact.studies.sweep.solve_algebraic", refused)
+    code, _, err = run(SWEEP + ["--out", str(tmp_path / "a" / "b" / "r")], capsys)
+    assert code == 2 and one_line_error(err)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_new_deep_folder_is_created_at_the_end(tmp_path, capsys):
+    out = tmp_path / "a" / "b" / "r"
+    assert run(SWEEP + ["--out", str(out)], capsys)[0] == 0
+    assert (out / "sweep.csv").exists() and leftovers(tmp_path) == [] and leftovers(out.parent) == []
+
+
+def one_line_error(err: str) -> bool:
+    return err.count("\n") == 1 and err.startswith("fecontact: error: ")

@@ -136,7 +136,10 @@ class ResultFolder:
     def __init__(self, out, names, force: bool = False, field: str = "--out"):
         self.out = output_path(out, field)
         self.names, self.force, self.field = tuple(names), force, field
-        self.lock = Lock(self.out.parent / f".{self.out.name}.lock", field)
+        # the nearest folder that exists: nothing is created above --out before the commit
+        self.base = next(p for p in [self.out.parent, *self.out.parent.parents] if p.is_dir() or p == p.parent)
+        flat = str(self.out.relative_to(self.base)).replace(os.sep, "_")
+        self.lock = Lock(self.base / f".{flat}.lock", field)
         self.staging: Path | None = None
 
     def check(self) -> None:
@@ -154,18 +157,13 @@ class ResultFolder:
 
     def __enter__(self) -> Path:
         self.check()
-        try:
-            self.out.parent.mkdir(parents=True, exist_ok=True)
-        except OSError as err:
-            raise OutputError(self.out.parent, f"cannot create the folder ({err.strerror})") from None
         self.lock.acquire()
         try:
-            self.staging = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.", suffix=".partial",
-                                                 dir=self.out.parent))
+            self.staging = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.", suffix=".partial", dir=self.base))
             self.staging.chmod(0o777 & ~_umask())              # a folder like any other, not mkdtemp's 0700
         except OSError as err:
             self.lock.release()
-            raise OutputError(self.out.parent, f"cannot create a staging folder ({err.strerror})") from None
+            raise OutputError(self.base, f"cannot create a staging folder ({err.strerror})") from None
         return self.staging
 
     def __exit__(self, kind, error, trace) -> None:
@@ -194,6 +192,7 @@ class ResultFolder:
             (staging / MANIFEST).write_text("\n".join(written) + "\n")
             with _signals_held():                 # the renames are not to be cut in two
                 if not out.exists():
+                    out.parent.mkdir(parents=True, exist_ok=True)
                     os.rename(staging, out)
                     return
                 self._replace(staging, out)
