@@ -194,3 +194,18 @@ def test_a_new_deep_folder_is_created_at_the_end(tmp_path, capsys):
 
 def one_line_error(err: str) -> bool:
     return err.count("\n") == 1 and err.startswith("fecontact: error: ")
+
+
+def test_results_written_while_a_run_waited_are_not_replaced(tmp_path, capsys):
+    """The check is repeated under the lock: a run that passed it before another one
+    committed does not replace that one's results without --force."""
+    from fecontact.errors import InputError
+
+    out = tmp_path / "r"
+    late = ResultFolder(out, ("sweep.csv",))
+    late.check()                                        # nothing there yet
+    assert run(SWEEP + ["--out", str(out)], capsys)[0] == 0
+    before = snapshot(out)
+    with pytest.raises(InputError, match="already holds results"):
+        late.__enter__()
+    assert snapshot(out) == before and leftovers(tmp_path) == []

@@ -59,24 +59,33 @@ class Lock:
         self.path, self.field, self.held = path, field, False
 
     def acquire(self) -> None:
-        for _ in range(2):
-            try:
-                fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-            except FileExistsError:
-                owner = self._owner()
-                if owner is not None and _pid_alive(owner):
-                    raise InputError(self.field, f"{self.path.parent / self.path.name[1:-5]} is being written "
-                                     f"by another fecontact run (process {owner}); wait for it or choose "
-                                     "another folder") from None
-                self.path.unlink(missing_ok=True)          # stale: its owner is gone
-                continue
-            except OSError as err:
-                raise OutputError(self.path.parent, f"cannot create a lock there ({err.strerror})") from None
-            with os.fdopen(fd, "w") as f:
-                f.write(str(os.getpid()))
-            self.held = True
-            return
-        raise InputError(self.field, f"cannot lock {self.path}")
+        """Take the lock, or refuse (InputError) while a live process holds it. The lock file
+        appears with its owner already written in it (a hard link of a finished file), so a
+        second run never reads a half-created lock as stale."""
+        mine = self.path.with_name(f"{self.path.name}.{os.getpid()}.partial")
+        try:
+            mine.write_text(str(os.getpid()))
+        except OSError as err:
+            raise OutputError(self.path.parent, f"cannot create a lock there ({err.strerror})") from None
+        try:
+            for _ in range(3):
+                try:
+                    os.link(mine, self.path)
+                except FileExistsError:
+                    owner = self._owner()
+                    if owner is not None and _pid_alive(owner):
+                        raise InputError(self.field, f"{self.path.parent / self.path.name[1:-5]} is being "
+                                         f"written by another fecontact run (process {owner}); wait for it or "
+                                         "choose another folder") from None
+                    self.path.unlink(missing_ok=True)      # stale: its owner is gone
+                    continue
+                except OSError as err:
+                    raise OutputError(self.path.parent, f"cannot create a lock there ({err.strerror})") from None
+                self.held = True
+                return
+            raise InputError(self.field, f"cannot lock {self.path}: other runs keep taking it")
+        finally:
+            mine.unlink(missing_ok=True)
 
     def _owner(self) -> int | None:
         try:
@@ -156,8 +165,13 @@ class ResultFolder:
                                  "choose another folder or pass --force to replace them")
 
     def __enter__(self) -> Path:
-        self.check()
+        self.check()                              # refuse early, before waiting on anything
         self.lock.acquire()
+        try:
+            self.check()                          # and again under the lock: another run may have just written
+        except BaseException:
+            self.lock.release()
+            raise
         try:
             self.staging = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.", suffix=".partial", dir=self.base))
             self.staging.chmod(0o777 & ~_umask())              # a folder like any other, not mkdtemp's 0700
