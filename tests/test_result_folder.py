@@ -87,7 +87,11 @@ def test_a_signal_to_a_real_run_writes_nothing(tmp_path, sig, code):
     out = tmp_path / "ac"
     proc = subprocess.Popen([sys.executable, "-m", "fecontact", "sweep", "--out", str(out)], cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(3.0)                                   # inside the articular-contact sweep
+    deadline = time.time() + 60
+    while not list(tmp_path.glob(".ac.*.partial")) and time.time() < deadline:
+        time.sleep(0.05)                              # until the run is inside its computation
+    time.sleep(0.5)
+    assert proc.poll() is None, "the sweep ended before it could be interrupted"
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == code and "Traceback" not in err and err.strip().count("\n") == 0
