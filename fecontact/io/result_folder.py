@@ -55,8 +55,8 @@ class Lock:
     """An exclusively created lock file holding the owner's process id; a lock whose owner
     is no longer running is taken over."""
 
-    def __init__(self, path: Path, field: str):
-        self.path, self.field, self.held = path, field, False
+    def __init__(self, path: Path, field: str, what: Path):
+        self.path, self.field, self.what, self.held = path, field, what, False
 
     def acquire(self) -> None:
         """Take the lock, or refuse (InputError) while a live process holds it. The lock file
@@ -74,9 +74,8 @@ class Lock:
                 except FileExistsError:
                     owner = self._owner()
                     if owner is not None and _pid_alive(owner):
-                        raise InputError(self.field, f"{self.path.parent / self.path.name[1:-5]} is being "
-                                         f"written by another fecontact run (process {owner}); wait for it or "
-                                         "choose another folder") from None
+                        raise InputError(self.field, f"{self.what} is being written by another fecontact run "
+                                         f"(process {owner}); wait for it or choose another folder") from None
                     self.path.unlink(missing_ok=True)      # stale: its owner is gone
                     continue
                 except OSError as err:
@@ -148,7 +147,7 @@ class ResultFolder:
         # the nearest folder that exists: nothing is created above --out before the commit
         self.base = next(p for p in [self.out.parent, *self.out.parent.parents] if p.is_dir() or p == p.parent)
         flat = str(self.out.relative_to(self.base)).replace(os.sep, "_")
-        self.lock = Lock(self.base / f".{flat}.lock", field)
+        self.lock = Lock(self.base / f".{flat}.lock", field, self.out)
         self.staging: Path | None = None
 
     def check(self) -> None:
@@ -221,7 +220,11 @@ class ResultFolder:
         old = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".old", dir=out.parent))
         old.rmdir()
         os.rename(out, old)
-        os.rename(staging, out)
+        try:
+            os.rename(staging, out)
+        except OSError:
+            os.rename(old, out)                 # put the previous result back
+            raise
         for p in foreign:
             os.rename(old / p.name, out / p.name)
         shutil.rmtree(old, ignore_errors=True)
