@@ -4,15 +4,13 @@ Orthoload task)."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from .._version import __version__
 from ..errors import InputError
 from ..stability.formulations import FORMULATIONS, Stability
 from . import options
-from .recruit3d import movement
+from .recruit3d import is_motion_file, movement
 
 FILES = ("recruit.csv", "recruit.json", "recruit.png")
 
@@ -73,7 +71,7 @@ def _recruit_2d(args, st: Stability):
             raise InputError(flag, "only for --model 3d (the 2D model sweeps abduction: --from, --to, --step)")
     params = options.shoulder_parameters(args)
     angles = sweep_angles(args.start, args.stop, 1.0 if args.step is None else args.step)
-    return angles, (lambda: recruit_2d(params, angles, st, path=args.path)), ("alpha_deg", "abduction (deg)", "F_GH_BW")
+    return (lambda: recruit_2d(params, angles, st, path=args.path)), ("alpha_deg", "abduction (deg)", "F_GH_BW")
 
 
 def _recruit_3d(args, st: Stability):
@@ -84,7 +82,7 @@ def _recruit_3d(args, st: Stability):
         raise InputError("--movement", "give one of --movement, --motion, --task")
     base = options.shoulder3d_parameters(args.config)
     if args.step is not None and (args.task is not None or args.motion is not None
-                                  or Path(args.movement or "").suffix.lower() in (".mot", ".csv")):
+                                  or is_motion_file(args.movement)):
         raise InputError("--step", "only for the paper's movements (--movement slow, rotation, fast, invivo) "
                          "and --model 2d: a recorded motion keeps its own frames")
     if args.task is not None:
@@ -92,12 +90,12 @@ def _recruit_3d(args, st: Stability):
 
         motion, p = task_motion(args.task), subject_parameters(base)
     else:
-        if args.motion is not None and Path(args.motion).suffix.lower() not in (".mot", ".csv"):
+        if args.motion is not None and not is_motion_file(args.motion):
             raise InputError("--motion", f"{args.motion!r}: expected an OpenSim .mot or a .csv motion file")
         name = args.motion or args.movement or "slow"
         motion, p = movement(name, args.step, cols, "--motion" if args.motion else "--movement"), base
     p = options.with_hand_mass(p, args.hand_mass)
-    return motion.t, (lambda: run_stability_3d(p, motion, st, args.path)), ("time_s", "time (s)", "R_BW")
+    return (lambda: run_stability_3d(p, motion, st, args.path)), ("time_s", "time (s)", "R_BW")
 
 
 def run(args) -> int:
@@ -108,7 +106,7 @@ def run(args) -> int:
     st = stability(args)
     if args.path == "convex" and not REGISTRY[st.name].has_convex(two_d=args.model == "2d"):
         raise InputError("--path", f"{st.name} has no convex path in {args.model.upper()}; use auto or nonlinear")
-    _, solve, (x_key, x_label, peak_key) = _recruit_2d(args, st) if args.model == "2d" else _recruit_3d(args, st)
+    solve, (x_key, x_label, peak_key) = _recruit_2d(args, st) if args.model == "2d" else _recruit_3d(args, st)
     options.require_plotting()
     with ResultFolder(args.out, FILES, args.force) as staging:
         from ..plotting.stability import plot_recruit

@@ -40,11 +40,16 @@ def add(sub) -> None:
     r3.set_defaults(run=run)
 
 
+def is_motion_file(name: str | None) -> bool:
+    """Whether a --movement or --motion value names a recorded motion (.mot or CSV)."""
+    return Path(name or "").suffix.lower() in (".mot", ".csv")
+
+
 def movement(name: str, step: float | None, cols, field: str = "--movement"):
     """A paper movement by name (sampled every ``step`` s) or a motion file."""
     from ..shoulder3d.movements import paper_movement, read_motion
 
-    if Path(name).suffix.lower() in (".mot", ".csv"):
+    if is_motion_file(name):
         return read_motion(name, columns=cols, field=field)
     step = 0.01 if step is None else step
     if not (math.isfinite(step) and step > 0):
@@ -60,7 +65,7 @@ def run(args) -> int:
     from ..shoulder3d.motion_run import run_motion
 
     p = options.with_hand_mass(options.shoulder3d_parameters(args.config), args.hand_mass)
-    if Path(args.movement).suffix.lower() in (".mot", ".csv") and args.step != DEFAULT_STEP_S:
+    if is_motion_file(args.movement) and args.step != DEFAULT_STEP_S:
         raise InputError("--step", "only for the paper's movements: a motion file keeps its own frames")
     motion = movement(args.movement, args.step, options.columns(args))
     options.require_plotting()
