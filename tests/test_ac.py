@@ -89,19 +89,28 @@ def test_no_equilibrium_at_the_lowest_angles_is_reported():
 
 
 def test_massive_tear_migrates_up_until_the_md_circle_meets_the_md_origin():
+    from fecontact.shoulder2d.fe_parameters import FEParameters
+
     p = P.with_deficient(["SS", "SC", "IS"])
-    model = ShoulderFE(p, head="free")
-    sweep = model.sweep(np.array([30.0]))
-    assert sweep.success, sweep.message
-    row, u = sweep.rows[0], sweep.states[0]
-    assert 2.5 < row["translation_mm"] < 3.5                    # paper: centre 3 mm above
-    centre = np.array([row["head_x_mm"], row["head_y_mm"]])
-    gap = np.linalg.norm(np.array(p.muscles["MD"].origin_mm) - centre) - p.muscles["MD"].wrap_radius_mm
-    assert abs(gap) < 1e-2                         # the MD origin has reached its wrap circle
-    st = model.system.state(u, model.step(30.0))
-    c = model.md_chain.contact
-    near = np.linalg.norm(st.x[c.pts] - np.array(p.muscles["MD"].origin_mm), axis=1) < 1.0
-    assert np.linalg.norm(c.forces(st)[near].sum(axis=0)) > 1.0        # and carries load there
+    translation = {}
+    for cable in ("analytic", "chain"):
+        model = ShoulderFE(p, FEParameters(cable=cable), head="free")
+        sweep = model.sweep(np.array([30.0]))
+        assert sweep.success, sweep.message
+        row, u = sweep.rows[0], sweep.states[0]
+        translation[cable] = row["translation_mm"]
+        assert 2.5 < row["translation_mm"] < 3.5                    # paper: centre 3 mm above
+        centre = np.array([row["head_x_mm"], row["head_y_mm"]])
+        gap = np.linalg.norm(np.array(p.muscles["MD"].origin_mm) - centre) - p.muscles["MD"].wrap_radius_mm
+        assert -1e-6 < gap < 1e-2                       # the MD origin has reached its wrap circle
+        st = model.system.state(u, model.step(30.0))
+        if cable == "chain":                            # the chain's first nodes press on the head there
+            c = model.md_chain.contact
+            near = np.linalg.norm(st.x[c.pts] - np.array(p.muscles["MD"].origin_mm), axis=1) < 1.0
+            assert np.linalg.norm(c.forces(st)[near].sum(axis=0)) > 1.0
+        else:                                           # the analytic cable wraps from the origin
+            assert row["md_wrap_deg"] > 60.0
+    assert translation["analytic"] == pytest.approx(translation["chain"], abs=0.01)
 
 
 def test_contact_width_of_a_hertzian_profile():

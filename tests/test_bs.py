@@ -49,7 +49,7 @@ def test_ratio_element_and_captor(forward):
             assert row["md_tension_N"] == pytest.approx(f[0], rel=1e-8)
             # the SS chain carries r_SS F_MD into node 7
             st = model.system.state(u, model.step(row["alpha_deg"]))
-            n_last = model.ss_chain.trusses.axial_forces(st.x)[-1]
+            n_last = model.ss_chain.end_tension(st.x)
             assert n_last == pytest.approx(r[3] * f[0], rel=1e-6)
 
 
@@ -58,8 +58,8 @@ def test_wrap_transitions_and_humerus_equilibrium(forward):
     for row, u in zip(sweep.rows, sweep.states):
         a = row["alpha_deg"]
         if 3.0 <= a <= 170.0:
-            assert (row["md_wrapped_nodes"] > 0) == (a < 102.2), a
-            assert (row["ss_wrapped_nodes"] > 0) == (a < 76.5), a
+            assert (row["md_wrap_deg"] > 0) == (a < 102.2), a
+            assert (row["ss_wrap_deg"] > 0) == (a < 76.5), a
         res = model.system.residual(u, model.step(a))
         assert abs(res[model.humerus[2]]) < 1e-5               # moment about the head centre, N mm
         assert np.abs(res[model.system.free]).max() < 1e-6
@@ -103,3 +103,16 @@ def test_a_ratio_schedule_drives_the_ratio_element():
         assert np.allclose(forces / forces[0], r, rtol=1e-12)
         alg = solve_algebraic(P.with_ratios(**dict(zip(MUSCLES[1:], r[1:]))), [a]).table()
         assert relative_difference(t["F_GH_N"][k], alg["F_GH_N"])[0] < 1e-4
+
+
+def test_analytic_cable_and_truss_chain_agree():
+    """The default analytic cables against the paper's truss chains: the same BS forces to
+    the chains' discretisation error, on both sides of the unwrapping angles."""
+    from fecontact.shoulder2d.fe_parameters import FEParameters
+
+    angles = np.array([20.0, 75.0, 78.0, 100.0, 104.0, 150.0])
+    analytic = ShoulderFE(P).sweep(angles).table(750.0)
+    chain = ShoulderFE(P, FEParameters(cable="chain")).sweep(angles).table(750.0)
+    for col in ("F_MD_N", "F_GH_N", "F_GH_x_N", "F_GH_y_N"):
+        assert relative_difference(analytic[col], chain[col]).max() < 5e-5, col
+    assert ShoulderFE(P).dofmap.size < 10 < ShoulderFE(P, FEParameters(cable="chain")).dofmap.size

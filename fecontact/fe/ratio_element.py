@@ -6,6 +6,10 @@ j) receives r_K F_MD along its current direction: residual -N_K e_K at i, +N_K e
 N_K = r_K F_MD. The Jacobian is exact and nonsymmetric: besides each pair's geometric
 stiffness N_K/L_K (I - e e^T), every pair's force depends on the captor's nodes through
 dN_K/dx = r_K k_c (+-e_c). Ratios are constants or functions of the load step.
+
+Where the middle deltoid is one element whose tension is an unknown (a wrapping
+connector), F_MD is that unknown (``from_force_dof``): the pairs then depend on it through
+dN_K/dT = r_K, and there is no captor.
 """
 
 from __future__ import annotations
@@ -59,6 +63,14 @@ class RatioElement:
         self.i, self.j = pairs[:, 0], pairs[:, 1]
         self.kc, self.lc0 = float(captor_stiffness), float(captor_rest_length)
         self._ratios = ratios
+        self.force_dof: int | None = None
+
+    @classmethod
+    def from_force_dof(cls, force_dof: int, pairs, ratios) -> RatioElement:
+        """Pairs pulled with r_K u[force_dof] (F_MD an unknown of the model, no captor)."""
+        uel = cls((-1, -1), pairs, 1.0, 1.0, ratios)
+        uel.force_dof = int(force_dof)
+        return uel
 
     def ratios(self, step) -> np.ndarray:
         r = self._ratios(step) if callable(self._ratios) else self._ratios
@@ -67,10 +79,16 @@ class RatioElement:
     def captor_force(self, x) -> float:
         return float(self.kc * (chord(x, self.c1, self.c2)[1][0] - self.lc0))
 
+    def reference_force(self, st: State) -> float:
+        """F_MD: the captor's force, or the force unknown."""
+        return float(st.u[self.force_dof]) if self.force_dof is not None else self.captor_force(st.x)
+
     def pair_forces(self, st: State) -> np.ndarray:
-        return self.ratios(st.step) * self.captor_force(st.x)
+        return self.ratios(st.step) * self.reference_force(st)
 
     def terms(self, st: State) -> PointTerms:
+        if self.force_dof is not None:
+            return self._terms_of_force_dof(st)
         f_md = self.captor_force(st.x)
         r = self.ratios(st.step)
         captor, ec, _ = line_terms(self.c1, self.c2, f_md, self.kc, st.x)     # its own spring
@@ -82,3 +100,11 @@ class RatioElement:
         coupling = PointTerms(pp_i=np.concatenate([self.i, self.i, self.j, self.j]),
                               pp_j=np.concatenate([c2s, c1s, c2s, c1s]), pp=np.concatenate([-dn, dn, dn, -dn]))
         return PointTerms.merge(captor, pairs, coupling)
+
+    def _terms_of_force_dof(self, st: State) -> PointTerms:
+        r = self.ratios(st.step)
+        pairs, ek, _ = line_terms(self.i, self.j, r * st.u[self.force_dof], 0.0, st.x)
+        pairs.ps_i = np.concatenate([self.i, self.j])
+        pairs.ps_s = np.full(2 * len(self.i), self.force_dof)
+        pairs.ps = np.concatenate([-r[:, None] * ek, r[:, None] * ek])
+        return pairs

@@ -11,6 +11,7 @@ import meshio
 import numpy as np
 
 from ..core.muscles import MUSCLES
+from ..shoulder2d.fe_parts import MiddleDeltoid
 
 
 def _pad3(x):
@@ -54,10 +55,9 @@ def bodies_vtu(model, u, alpha_deg, path) -> None:
     ang = np.linspace(0, 2 * np.pi, 97)
     r = model.fe.head_radius_mm
     polyline(c + r * np.stack([np.cos(ang), np.sin(ang)], axis=1), -1)
-    polyline(np.vstack([x[model.md_chain.points], x[model.nodes["node1"]],
-                        x[model.insertion_pts["MD"]]]), 0)
+    polyline(MiddleDeltoid.path(model, x), 0)
     if model.ss_chain is not None:
-        polyline(np.vstack([x[model.ss_chain.points], x[model.origin_pts["SS"]]]), 3)
+        polyline(np.vstack([model.ss_chain.polyline(x), x[model.origin_pts["SS"]]]), 3)
     for name in MUSCLES[1:]:
         if name != "SS":
             polyline(np.vstack([x[model.insertion_pts[name]], x[model.origin_pts[name]]]), MUSCLES.index(name))

@@ -22,10 +22,11 @@ from ..fe.loads import AdaptiveStabilization, GroundSpring, PointLoad
 from ..fe.points import PointSet
 from ..fe.ratio_element import RatioElement
 from ..fe.solver import LoadPath, MarchOptions, NewtonOptions, StepRecord, march, newton
+from ..fe.wrapping_cable import WrappingConnector
 from ..result import Result
 from .cartilage import CartilageLayer
 from .fe_parameters import FEParameters
-from .fe_parts import ORIGIN, Chain, HeadRelease, standard_parts
+from .fe_parts import ORIGIN, AnalyticCable, Chain, HeadRelease, standard_parts
 from .parameters import ShoulderParameters
 
 MOMENT_LENGTH_MM = 100.0          # moments divided by this in the convergence test
@@ -69,10 +70,10 @@ class ShoulderFE:
     """
 
     # handles the standard parts register (see fe_parts)
-    connector: TensionConnector
+    connector: TensionConnector | WrappingConnector
     tension_dof: int
-    md_chain: Chain
-    ss_chain: Chain | None
+    md_chain: Chain | AnalyticCable
+    ss_chain: Chain | AnalyticCable | None
     uel: RatioElement
     stabilization: GroundSpring | None
     adaptive: AdaptiveStabilization
@@ -136,7 +137,7 @@ class ShoulderFE:
         """Result-table values (and diagnostics) of a converged state, with every part's."""
         step = step or self.step(alpha_deg)
         st = self.system.state(u, step)
-        f_md = self.uel.captor_force(st.x)
+        f_md = self.uel.reference_force(st)
         forces = np.concatenate([[f_md], self.uel.pair_forces(st)])
         hum = self.humerus
         if self.cartilage is None:
@@ -291,7 +292,7 @@ class FESweep(Result):
         t.update({f"F_{m}_N": forces[:, k] for k, m in enumerate(MUSCLES)})
         t.update(gh_columns(col("F_GH"), body_weight_N))
         for k in ("head_x_mm", "head_y_mm", "translation_mm", "iterations", "converged",
-                  "max_pressure_MPa", "contact_width_mm", "md_connector_length_mm",
+                  "max_pressure_MPa", "contact_width_mm", "md_length_mm",
                   "stabilization_max_N", "adaptive_stabilization_max_N", "increments"):
             if k in self.rows[0]:
                 t[k] = col(k)

@@ -11,10 +11,14 @@ import numpy as np
 
 from ..core import checks
 
+CABLES = ("analytic", "chain")
+
 
 @dataclass(frozen=True)
 class FEParameters:
-    """Cables: ``cable_element_mm`` the target truss length along the MD and SS chains (the
+    """Cables: ``cable`` 'analytic' (one wrapping element per muscle: the tangent points
+    are functions of the end points) or 'chain' (trusses in contact with the circle, the
+    discretisation of Terrier et al. 2008); ``cable_element_mm`` the target truss length along the MD and SS chains (the
     difference to the algebraic model falls as its square); ``cable_EA_N`` their axial
     stiffness; ``md_overhang_mm`` / ``ss_overhang_mm`` how far each chain reaches past the
     tangent point at alpha = 0 (the chains slide over the circles as the humerus turns);
@@ -36,6 +40,7 @@ class FEParameters:
     before a step is given up.
     """
 
+    cable: str = "analytic"
     cable_element_mm: float = 0.5
     cable_EA_N: float = 1.0e5
     md_overhang_mm: float = 15.0
@@ -71,6 +76,7 @@ class FEParameters:
             "rim_angle_deg": dict(low=1.0, high=89.0), "newton_atol_N": pos,
             "newton_max_iter": dict(low=1, high=1000), "min_increment_deg": pos,
         }
+        checks.choice("cable", self.cable, CABLES)
         checks.frozen_numbers(self, spec, integers=("newton_max_iter",))
         self._check_size()
         if self.articular_radius_mm <= self.head_radius_mm:

@@ -33,6 +33,7 @@ from ..fe.contribution import Component, State
 from ..fe.loads import AdaptiveStabilization, GroundSpring, PointLoad
 from ..fe.ratio_element import RatioElement
 from ..fe.truss import Truss
+from ..fe.wrapping_cable import WrappingCable, WrappingConnector
 from .cable_paths import path_length, wrapped_path
 from .loads import gravity_direction
 
@@ -60,6 +61,49 @@ class Chain:
     points: np.ndarray
     trusses: Truss
     contact: CircleContact
+
+    def polyline(self, x) -> np.ndarray:
+        return x[self.points]
+
+    def end_tension(self, x) -> float:
+        """The axial force where the chain ends (at its free end)."""
+        return float(self.trusses.axial_forces(x)[-1])
+
+    def outputs(self, prefix: str, st: State) -> dict:
+        return {f"{prefix}_wrapped_nodes": int(self.contact.active(st).sum())}
+
+    def components(self) -> list[Component]:
+        return [self.trusses, self.contact]
+
+
+@dataclass
+class AnalyticCable:
+    """A muscle's cable as one analytic wrapping element from ``start`` to ``end``, and the
+    contact of its end points (and of any other points, such as the MD node 1) with the
+    circle: an origin the head rolls onto pushes the head away, as the chain's does."""
+
+    cable: WrappingCable
+    start: int
+    end: int
+    contact: CircleContact
+
+    def polyline(self, x, pieces: int = 60) -> np.ndarray:
+        p, q, c = x[self.start], x[self.end], x[self.cable.c[0]]
+        radius, sense = self.cable.radius, self.cable.sense
+        if min(np.linalg.norm(p - c), np.linalg.norm(q - c)) <= radius or self.cable.arcs(x)[0] <= 0.0:
+            return np.vstack([p, q])
+        length = path_length(p, q, radius, sense, c)
+        return wrapped_path(p, q, radius, sense, length * (1 - 1e-12), length / pieces, c)
+
+    def end_tension(self, x) -> float:
+        """The tension of an elastic cable (the SS; the MD's tension is its unknown)."""
+        return float(self.cable.tensions(x)[0])
+
+    def outputs(self, prefix: str, st: State) -> dict:
+        return {f"{prefix}_wrap_deg": float(np.degrees(max(self.cable.arcs(st.x)[0], 0.0)))}
+
+    def components(self) -> list[Component]:
+        return [self.cable, self.contact]
 
 
 def _chain_nodes(model: ShoulderFE, name: str, start, end, overhang: float) -> np.ndarray:
@@ -100,6 +144,20 @@ def _chain(model: ShoulderFE, pts, nodes, radius: float | None, block: str, extr
     return Chain(np.asarray(pts), trusses, contact)
 
 
+def _analytic(model: ShoulderFE, name: str, start: int, end: int, nodes, block: str, contact_pts) -> AnalyticCable:
+    """One wrapping element from ``start`` to ``end`` over the muscle's circle, stress-free
+    along the chain's initial path ``nodes``, and the contact of ``contact_pts``."""
+    muscle = model.params.muscles[name]
+    sense = muscle.wrap_sense if name == "MD" else -muscle.wrap_sense
+    radius = muscle.wrap_radius_mm
+    assert radius is not None                           # checked by _chain_nodes
+    rest = path_length(nodes[0], nodes[-1], radius, sense)
+    contact = CircleContact(contact_pts, model.centre, radius, model.dofmap.add(block, len(contact_pts)),
+                            complementarity_scale=1.0)
+    return AnalyticCable(WrappingCable([start], [end], [model.centre], radius, sense, rest, model.fe.cable_EA_N),
+                         start, end, contact)
+
+
 def _free_nodes(model: ShoulderFE, block: str, nodes) -> list[int]:
     """Points for chain nodes with two displacement unknowns each."""
     dofs = model.dofmap.add(block, 2 * len(nodes))
@@ -107,34 +165,56 @@ def _free_nodes(model: ShoulderFE, block: str, nodes) -> list[int]:
 
 
 class MiddleDeltoid:
-    """Origin -> truss chain over its circle -> node 2 -> force captor -> node 1 ->
-    contractile connector -> insertion. The connector's tension is an unknown; its length
-    (an output) is the muscle's shortening."""
+    """The middle deltoid, origin to insertion. As a chain (the paper's discretisation):
+    origin -> truss chain over its circle -> node 2 -> force captor -> node 1 ->
+    contractile connector -> insertion. As an analytic cable: one wrapping connector from
+    origin to insertion. Either way its tension is an unknown (the one that produces the
+    prescribed angle), and the connector's length (an output) is the muscle's shortening."""
 
     def build(self, model: ShoulderFE) -> list[Component]:
-        md, fe, ps = model.params.muscles["MD"], model.fe, model.pointset
-        nodes = _chain_nodes(model, "MD", md.origin_mm, md.insertion_mm, fe.md_overhang_mm)
-        free = model.dofmap.add("md_chain", 2 * (len(nodes) - 1))
+        md, ps = model.params.muscles["MD"], model.pointset
+        nodes = _chain_nodes(model, "MD", md.origin_mm, md.insertion_mm, model.fe.md_overhang_mm)
         origin = ps.add_fixed(md.origin_mm)
+        insertion = ps.add_rigid(md.insertion_mm, ORIGIN, model.humerus)
+        model.insertion_pts["MD"], model.origin_pts["MD"] = insertion, origin
+        model.tension_dof = int(model.dofmap.add("md_tension", 1)[0])
+        if model.fe.cable == "chain":
+            return self._chain(model, nodes, origin, insertion)
+        assert md.wrap_radius_mm is not None                  # checked by _chain_nodes
+        model.connector = WrappingConnector(origin, insertion, model.centre, md.wrap_radius_mm, md.wrap_sense,
+                                            model.tension_dof)
+        contact = CircleContact([origin], model.centre, md.wrap_radius_mm, model.dofmap.add("md_contact", 1),
+                                complementarity_scale=1.0)
+        model.md_chain = AnalyticCable(model.connector, origin, insertion, contact)
+        return model.md_chain.components()
+
+    def _chain(self, model: ShoulderFE, nodes, origin: int, insertion: int) -> list[Component]:
+        md, fe, ps = model.params.muscles["MD"], model.fe, model.pointset
+        free = model.dofmap.add("md_chain", 2 * (len(nodes) - 1))
         pts = [origin] + [ps.add_node(p, free[2 * k], free[2 * k + 1]) for k, p in enumerate(nodes[1:])]
         along = unit(np.asarray(md.insertion_mm) - nodes[-1])
         n1 = model.dofmap.add("md_node1", 2)
         node1_x = nodes[-1] + fe.captor_length_mm * along
         node1 = ps.add_node(node1_x, n1[0], n1[1])
-        insertion = ps.add_rigid(md.insertion_mm, ORIGIN, model.humerus)
-        model.tension_dof = int(model.dofmap.add("md_tension", 1)[0])
         model.connector = TensionConnector(node1, insertion, model.tension_dof)
         model.md_chain = _chain(model, pts, nodes, md.wrap_radius_mm, "md_contact", extra=[node1])
         model.nodes.update(node1=node1, node2=pts[-1])
-        model.insertion_pts["MD"], model.origin_pts["MD"] = insertion, origin
         model.free_cable += pts[1:] + [node1]
         model.cable_anchors += list(nodes[1:]) + [node1_x]
         return [model.connector, model.md_chain.trusses, model.md_chain.contact]
 
+    @staticmethod
+    def path(model: ShoulderFE, x) -> np.ndarray:
+        """The muscle's path, origin to insertion, as a polyline."""
+        if isinstance(model.md_chain, AnalyticCable):
+            return model.md_chain.polyline(x)
+        return np.vstack([model.md_chain.polyline(x), x[model.nodes["node1"]], x[model.insertion_pts["MD"]]])
+
     def outputs(self, model: ShoulderFE, st: State) -> dict:
-        return {"md_connector_length_mm": model.connector.length(st.x),
-                "md_tension_N": st.u[model.tension_dof],
-                "md_wrapped_nodes": int(model.md_chain.contact.active(st).sum())}
+        length = (model.connector.length(st.x) if isinstance(model.md_chain, AnalyticCable)
+                  else np.linalg.norm(np.diff(self.path(model, st.x), axis=0), axis=1).sum())
+        return {"md_length_mm": float(length),
+                "md_tension_N": st.u[model.tension_dof], **model.md_chain.outputs("md", st)}
 
 
 class Supraspinatus:
@@ -152,15 +232,21 @@ class Supraspinatus:
             model.ss_chain, model.nodes["node7"] = None, insertion
             return []
         nodes = _chain_nodes(model, "SS", ss.insertion_mm, ss.origin_mm, model.fe.ss_overhang_mm)
-        pts = [insertion] + _free_nodes(model, "ss_chain", nodes[1:])
-        model.ss_chain = _chain(model, pts, nodes, ss.wrap_radius_mm, "ss_contact", skip_first=True)
+        if model.fe.cable == "chain":
+            pts = [insertion] + _free_nodes(model, "ss_chain", nodes[1:])
+            model.ss_chain = _chain(model, pts, nodes, ss.wrap_radius_mm, "ss_contact", skip_first=True)
+        else:
+            pts = [insertion] + _free_nodes(model, "ss_node7", nodes[-1:])
+            model.ss_chain = _analytic(model, "SS", insertion, pts[-1], nodes, "ss_contact", pts[1:])
         model.nodes["node7"] = pts[-1]
         model.free_cable += pts[1:]
-        model.cable_anchors += list(nodes[1:])
-        return [model.ss_chain.trusses, model.ss_chain.contact]
+        model.cable_anchors += list(nodes[len(nodes) + 1 - len(pts):])
+        return model.ss_chain.components()
 
     def outputs(self, model: ShoulderFE, st: State) -> dict:
-        return {"ss_wrapped_nodes": int(model.ss_chain.contact.active(st).sum()) if model.ss_chain else 0}
+        if model.ss_chain is None:
+            return {"ss_wrapped_nodes" if model.fe.cable == "chain" else "ss_wrap_deg": 0}
+        return model.ss_chain.outputs("ss", st)
 
 
 class RatioPairs:
@@ -185,8 +271,11 @@ class RatioPairs:
         schedule = self.schedule
         ratios = (model.params.ratios[1:] if schedule is None
                   else (lambda step: np.asarray(schedule(step.alpha_deg))[1:]))
-        model.uel = RatioElement((model.nodes["node1"], model.nodes["node2"]), pairs,
-                                 model.fe.captor_stiffness_N_per_mm, model.fe.captor_length_mm, ratios)
+        if "node1" in model.nodes:
+            model.uel = RatioElement((model.nodes["node1"], model.nodes["node2"]), pairs,
+                                     model.fe.captor_stiffness_N_per_mm, model.fe.captor_length_mm, ratios)
+        else:
+            model.uel = RatioElement.from_force_dof(model.tension_dof, pairs, ratios)
         return [model.uel]
 
 
@@ -198,16 +287,16 @@ class CableStabilization:
         k = model.fe.cable_stabilization_N_per_mm
         comps: list[Component] = []
         model.stabilization = None
-        if k > 0:
+        if k > 0 and model.free_cable:
             model.stabilization = GroundSpring(model.free_cable, np.array(model.cable_anchors), k)
             comps.append(model.stabilization)
         model.adaptive = AdaptiveStabilization(model.free_cable)
         return comps + [model.adaptive]
 
     def outputs(self, model: ShoulderFE, st: State) -> dict:
-        return {"stabilization_max_N": (float(np.abs(model.stabilization.forces(st.x)).max())
+        return {"stabilization_max_N": (float(np.abs(model.stabilization.forces(st.x)).max(initial=0.0))
                                         if model.stabilization else 0.0),
-                "adaptive_stabilization_max_N": float(np.abs(model.adaptive.forces(st)).max())}
+                "adaptive_stabilization_max_N": float(np.abs(model.adaptive.forces(st)).max(initial=0.0))}
 
 
 class ArmLoads:

@@ -21,6 +21,7 @@ from ..fe.materials import NeoHookean
 from ..fe.points import PointSet
 from ..fe.solver import LoadPath, MarchOptions, NewtonOptions, march, newton
 from ..fe.truss import Truss
+from ..fe.wrapping_cable import WrappingCable, end_terms
 from ..shoulder2d.mesh import cartilage_mesh, node_set, tributary_lengths
 
 CARTILAGE_LIKE = NeoHookean()
@@ -432,9 +433,69 @@ def case_pulley():
     return out
 
 
+# -- case 7: the analytic wrapping cable over a pulley ----------------------------------------
+def analytic_pulley(tension=100.0, radius=20.0, wrap_deg=120.0, turn_deg=25.0, EA=1e6):
+    """The pulley of case 6 with one analytic wrapping cable instead of a chain: a fixed
+    start, a free end pulled with ``tension`` turned ``turn_deg`` further round, the pulley
+    centre a pinned body (its reaction is the residual at the pin). Returns (system, state
+    u, cable, end point, pulley DOFs)."""
+    w = np.radians(wrap_deg)
+    start_ang, end_ang, span = np.pi / 2 + w / 2, np.pi / 2 - w / 2, 30.0
+    t_start = radius * np.array([np.cos(start_ang), np.sin(start_ang)])
+    t_end = radius * np.array([np.cos(end_ang), np.sin(end_ang)])
+    d_start = np.array([np.sin(start_ang), -np.cos(start_ang)])
+    d_end = np.array([np.sin(end_ang), -np.cos(end_ang)])
+    dm, ps = DofMap(), PointSet()
+    body, end = dm.add("pulley", 3), dm.add("end", 2)
+    centre = ps.add_rigid((0.0, 0.0), (0.0, 0.0), body)
+    start = ps.add_fixed(t_start - span * d_start)
+    tip = ps.add_node(t_end + span * d_end, end[0], end[1])
+    rest = 2 * span + radius * w
+    cable = WrappingCable([start], [tip], [centre], radius, 1, rest, EA)
+
+    def pull(s):
+        turn = np.radians(-turn_deg) * min(max(s - 1.0, 0.0), 1.0)
+        rot = np.array([[np.cos(turn), -np.sin(turn)], [np.sin(turn), np.cos(turn)]])
+        return min(s, 1.0) * tension * (rot @ d_end)[None, :]
+
+    system = System(dm, ps, [cable, PointLoad([tip], pull)], fixed=body)
+    res = march(system, LoadPath(np.array([1.0, 2.0]), start=0.0), np.zeros(dm.size),
+                NewtonOptions(atol=1e-9 * tension), MarchOptions(first_increment=0.25))
+    if not res.success:
+        raise RuntimeError(res.message)
+    return system, res.steps[-1].x, cable, tip, body
+
+
+def case_analytic_pulley():
+    """Tension, stretch, moment arm and resultant of the analytic cable against the
+    closed form; its Jacobian against finite differences wrapped, straight and with an end
+    inside the circle."""
+    case, T, R, EA = "7 analytic cable over pulley", 100.0, 20.0, 1e6
+    system, u, cable, tip, body = analytic_pulley(T, R, EA=EA)
+    x = system.state(u, 2.0).x
+    wrap = float(np.degrees(cable.arcs(x)[0]))
+    along = end_terms(x[tip] - x[cable.c[0]], R, -1.0)[1]     # unit vector of the free span
+    reaction = system.residual(u, 2.0)[body[:2]]              # the cable's pull on the pulley
+    out = [record(case, "wrap angle (deg), 120 + 25 expected", wrap, 145.0, 1e-9),
+           record(case, "tension / T", float(cable.tensions(x)[0]) / T, 1.0, 1e-9),
+           record(case, "length / (L0 (1 + T/EA))",
+                  float(cable.lengths(x)[0]) / (cable.rest_length[0] * (1 + T / EA)), 1.0, 1e-12),
+           record(case, "moment arm of the free span (mm)", abs(cross(x[tip], along)), R, 1e-9),
+           record(case, "resultant on the pulley 2T sin(wrap/2) (N)", np.linalg.norm(reaction),
+                  2 * T * np.sin(np.radians(wrap) / 2), 1e-9)]
+    end = system.dofmap["end"]
+    for label, tip_at in (("wrapped", None), ("straight", (-35.0, 25.0)), ("end inside the circle", (5.0, 12.0))):
+        v = u.copy()
+        if tip_at is not None:
+            v[end] = np.asarray(tip_at) - system.points.X0[tip]
+        out.append(record(case, f"Jacobian vs finite differences, {label}", jacobian_error(system, v, 2.0),
+                          0.0, 1e-6, absolute=True))
+    return out
+
+
 CASES = {
     "1": case_homogeneous, "2": case_patch_and_jacobians, "3": case_cook, "4": case_hertz,
-    "5": case_cartilage, "6": case_pulley,
+    "5": case_cartilage, "6": case_pulley, "7": case_analytic_pulley,
 }
 
 
