@@ -47,16 +47,14 @@ def test_translation_follows_the_papers_pattern(healthy):
 
 
 def test_contact_force_balances_every_other_force_on_the_humerus(healthy):
+    from fecontact.fe.assembly import System
+
     model, sweep, _ = healthy
     hum = model.humerus[:2]
+    rest = System(model.dofmap, model.pointset,
+                  [c for c in model.system.components if c is not model.cartilage.contact])
     for row, u in zip(sweep.rows, sweep.states):
-        terms = model.system.terms(u, model.step(row["alpha_deg"]))
-        others = np.zeros(2)
-        for comp, term in zip(model.system.components, terms):
-            if comp is model.cartilage.contact:
-                continue
-            for k, d in enumerate(hum):
-                others[k] += term.res[term.res_dofs == d].sum()
+        others = rest.residual(u, model.step(row["alpha_deg"]))[hum]
         # the rest of the residual at the head centre is what the glenoid must supply
         assert np.allclose(others, row["F_GH"], rtol=1e-8, atol=1e-8 * np.linalg.norm(row["F_GH"]))
         assert row["max_pressure_MPa"] > 0 and row["contact_width_mm"] > 0

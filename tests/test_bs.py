@@ -60,9 +60,10 @@ def test_wrap_transitions_and_humerus_equilibrium(forward):
         if 3.0 <= a <= 170.0:
             assert (row["md_wrap_deg"] > 0) == (a < 102.2), a
             assert (row["ss_wrap_deg"] > 0) == (a < 76.5), a
-        res = model.system.residual(u, model.step(a))
-        assert abs(res[model.humerus[2]]) < 1e-5               # moment about the head centre, N mm
-        assert np.abs(res[model.system.free]).max() < 1e-6
+        res = model.system.residual(u, model.step(a))         # within the Newton tolerance:
+        assert abs(res[model.humerus[2]]) < 100.0 * model.tolerance_N   # moment about the head centre, N mm
+        free = model.system.free
+        assert np.abs(model.system.weights[free] * res[free]).max() < model.tolerance_N
 
 
 def test_sweep_backwards_gives_the_same_results(forward):

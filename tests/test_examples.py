@@ -88,9 +88,9 @@ def test_slack_capsule_changes_nothing(capsule_run):
     v = capsule_run
     slack = [a for a, r in v["rows"].items() if r["capsule_N"] == 0.0]
     assert len(slack) >= 5
-    for a in slack:
-        assert v["rows"][a]["translation_mm"] == pytest.approx(v["plain"][a]["translation_mm"], abs=1e-8)
-        assert np.allclose(v["rows"][a]["forces"], v["plain"][a]["forces"], rtol=1e-8, atol=1e-8)
+    for a in slack:             # the same equilibrium, to the Newton tolerance (3.75e-5 N)
+        assert v["rows"][a]["translation_mm"] == pytest.approx(v["plain"][a]["translation_mm"], abs=1e-6)
+        assert np.allclose(v["rows"][a]["forces"], v["plain"][a]["forces"], rtol=1e-6, atol=1e-6)
 
 
 def test_capsule_carries_the_arm_at_rest(capsule_run):

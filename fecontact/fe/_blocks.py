@@ -10,6 +10,16 @@ from .contribution import PointTerms
 EYE = np.eye(2)
 
 
+def outer(a, b):
+    """Per-element outer products a_m b_m^T (m, 2, 2) (faster than einsum on small arrays)."""
+    return a[:, :, None] * b[:, None, :]
+
+
+def dot(a, b):
+    """Per-element dot products (m,)."""
+    return (a * b).sum(axis=-1)
+
+
 def chord(x, a, b):
     """Vector, length and unit vector from points a to b (arrays of ids)."""
     d = x[b] - x[a]
@@ -26,7 +36,7 @@ def pair_blocks(a, b, block):
 
 def transverse(e, tension, length):
     """Geometric stiffness of a line under tension: N/L (I - e e^T), per element."""
-    return (tension / length)[:, None, None] * (EYE - np.einsum("mi,mj->mij", e, e))
+    return (tension / length)[:, None, None] * (EYE - outer(e, e))
 
 
 def line_terms(a, b, tension, axial_stiffness, x) -> tuple[PointTerms, np.ndarray, np.ndarray]:
@@ -37,7 +47,7 @@ def line_terms(a, b, tension, axial_stiffness, x) -> tuple[PointTerms, np.ndarra
     _, length, e = chord(x, a, b)
     tension = np.broadcast_to(np.asarray(tension, dtype=float), length.shape)
     k = np.broadcast_to(np.asarray(axial_stiffness, dtype=float), length.shape)
-    block = k[:, None, None] * np.einsum("mi,mj->mij", e, e) + transverse(e, tension, length)
+    block = k[:, None, None] * outer(e, e) + transverse(e, tension, length)
     f = tension[:, None] * e
     pi, pj, pp = pair_blocks(a, b, block)
     terms = PointTerms(force_pts=np.concatenate([a, b]), force=np.concatenate([-f, f]), pp_i=pi, pp_j=pj, pp=pp)

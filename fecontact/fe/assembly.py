@@ -110,16 +110,17 @@ class System:
         return State(u, self.points.positions(u), step)
 
     def terms(self, u, step) -> list[DofTerms]:
+        """Every component's terms as DOF terms; the point terms of all components are
+        pulled back together, once."""
         st = self.state(u, step)
-        jac = curv = None
-        out = []
+        out: list[DofTerms] = []
+        on_points: list[PointTerms] = []
         for comp in self.components:
             t = comp.terms(st)
-            if isinstance(t, PointTerms):
-                if jac is None:
-                    jac, curv = self.points.jacobians(u), self.points.curvatures(u)
-                t = pull_back(t, self.points.dofs, jac, curv)
-            out.append(t)
+            (on_points if isinstance(t, PointTerms) else out).append(t)
+        if on_points:
+            merged = PointTerms.merge(*on_points)
+            out.append(pull_back(merged, self.points.dofs, self.points.jacobians(u), self.points.curvatures(u)))
         return out
 
     def residual(self, u, step) -> np.ndarray:

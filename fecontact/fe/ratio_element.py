@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ._blocks import chord, line_terms
+from ._blocks import chord, line_terms, outer
 from .contribution import PointTerms, State
 
 
@@ -94,7 +94,7 @@ class RatioElement:
         captor, ec, _ = line_terms(self.c1, self.c2, f_md, self.kc, st.x)     # its own spring
         pairs, ek, _ = line_terms(self.i, self.j, r * f_md, 0.0, st.x)        # N_K at fixed F_MD
         # dependence of N_K on the captor nodes: d(+N_K e_K)/dx_c2 = r_K k_c e_K e_c^T
-        dn = r[:, None, None] * self.kc * np.einsum("mi,j->mij", ek, ec[0])
+        dn = r[:, None, None] * self.kc * outer(ek, np.broadcast_to(ec[0], ek.shape))
         m = len(self.i)
         c1s, c2s = np.full(m, self.c1[0]), np.full(m, self.c2[0])
         coupling = PointTerms(pp_i=np.concatenate([self.i, self.i, self.j, self.j]),

@@ -43,10 +43,12 @@ class NewtonOptions:
 
 @dataclass
 class NewtonResult(Result):
-    """One Newton solve: the state ``x``, the weighted residual max-norm per iteration
+    """One Newton solve: the state ``x``, the residual vector there (``fun``, all DOFs: the
+    fixed ones hold the reactions), the weighted residual max-norm per iteration
     (``residuals``, the first one at the start) and the max |du| per iteration."""
 
     x: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    fun: np.ndarray | None = None
     residuals: list = field(default_factory=list)
     increments: list = field(default_factory=list)
 
@@ -125,7 +127,9 @@ def newton(system, u0, step, options: NewtonOptions | None = None,
             return _newton_result(u, False, f"diverging: residual {norm:.3g} N after {it} iterations, "
                                 f"above the initial {hist[0]:.3g} N", it, hist, incs)
         if norm <= opt.atol and (opt.utol is None or scale * big <= opt.utol):
-            return _newton_result(u, True, "converged", it, hist, incs)
+            done = _newton_result(u, True, "converged", it, hist, incs)
+            done.fun = r
+            return done
     return _newton_result(u, False, f"no convergence in {opt.max_iter} iterations "
                         f"(residual {norm:.3g} N)", opt.max_iter, hist, incs)
 
@@ -134,10 +138,11 @@ def newton(system, u0, step, options: NewtonOptions | None = None,
 class MarchOptions:
     """Increments between targets: the first try goes straight to the next target
     (``initial`` fraction of the gap), failures halve it down to ``min_fraction`` of the
-    gap, ``grow`` multiplies it after a step converging in <= ``easy_iterations``."""
+    gap or to ``min_increment`` (load units), whichever is larger, ``grow`` multiplies it after a step converging in <= ``easy_iterations``."""
 
     initial: float = 1.0
     min_fraction: float = 1.0 / 1024
+    min_increment: float = 0.0     # the smallest increment (load units), whatever the gap
     grow: float = 2.0
     easy_iterations: int = 6
     max_gap: float = np.inf        # largest load increment attempted (load units)
@@ -154,6 +159,7 @@ class StepRecord:
     residuals: list
     message: str = ""
     step: Any = None              # the step object of the final solve (e.g. stabilised)
+    fun: np.ndarray | None = None  # the residual at x (the fixed DOFs hold the reactions)
 
 
 @dataclass
@@ -196,6 +202,11 @@ class LoadPath:
     check : callable or None
         ``check(u, t)``: why a converged state is not acceptable (e.g. the head left the
         socket), which ends the march; None where it is.
+    limit : callable or None
+        ``limit(u, t)``: a known limit at the converged state u (load t) beyond which no
+        solution exists (e.g. the contact has reached the socket's rim), or None. Consulted
+        when an increment beyond it fails: the march then stops there and says why, instead
+        of cutting the increment back to its minimum.
     stabilized : callable or None
         ``stabilized(t, u_anchor)``: a step object with stabilisation anchored at
         ``u_anchor`` to retry a failed increment with, or None where no retry applies.
@@ -207,6 +218,7 @@ class LoadPath:
     step: Callable[[float], Any] = _identity
     prescribe: Callable[[np.ndarray, float], np.ndarray] = _keep
     check: Callable[[np.ndarray, float], str | None] | None = None
+    limit: Callable[[np.ndarray, float], str | None] | None = None
     stabilized: Callable[[float, np.ndarray], Any] | None = None
     start: float | None = None
 
@@ -243,15 +255,19 @@ def march(system, path: LoadPath, u0, newton_options: NewtonOptions | None = Non
     for target in targets:
         t_cur, u_cur = t_prev, u_prev
         gap = target - t_cur
-        frac, nit, nsub, res_hist = opt.initial, 0, 0, []
+        frac, nit, nsub, res_hist, r_cur = opt.initial, 0, 0, [], None
         while True:
             t_try = _next_value(t_cur, target, gap, frac, len(history), opt)
             res, step, n, hist = _solve_increment(system, path, t_try, u_cur, history, newton_options)
             nit += n
             res_hist.extend(hist)
             if not res.success:
+                known = path.limit(u_cur, t_cur) if path.limit and steps else None
+                if known:
+                    return _march_result(steps, False, f"at {t_try:g}: no solution beyond {t_cur:g}: {known}",
+                                         t_try, res, nit)
                 frac *= 0.5
-                if gap == 0.0 or frac < opt.min_fraction:
+                if gap == 0.0 or frac < opt.min_fraction or frac * abs(gap) < opt.min_increment:
                     return _march_result(steps, False, f"at {t_try:g}: {res.message} (increment cut "
                                          f"back to {frac * 2 * abs(gap):.3g} without convergence)",
                                          t_try, res, nit)
@@ -260,13 +276,13 @@ def march(system, path: LoadPath, u0, newton_options: NewtonOptions | None = Non
             if reason:
                 return _march_result(steps, False, f"at {t_try:g}: {reason}", t_try, res, nit)
             nsub += 1
-            t_cur, u_cur = t_try, res.x
+            t_cur, u_cur, r_cur = t_try, res.x, res.fun
             history = (history + [(t_cur, u_cur)])[-3:]
             if t_try == target:
                 break
             if res.nit <= opt.easy_iterations:
                 frac = min(1.0, frac * opt.grow)
-        rec = StepRecord(target, u_cur, True, nit, nsub, res_hist, "converged", step)
+        rec = StepRecord(target, u_cur, True, nit, nsub, res_hist, "converged", step, r_cur)
         steps.append(rec)
         if on_step:
             on_step(rec)

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._blocks import EYE, chord, line_terms
+from ._blocks import EYE, chord, dot, line_terms, outer
 from .contribution import PointTerms, State
 
 MIN_SPAN = 1e-3
@@ -46,7 +46,7 @@ def end_terms(d, radius: float, sigma: float):
     relative positions ``d`` (..., 2) of one end. Returns (h, grad (..., 2), hess (..., 2, 2),
     span length l)."""
     d = np.asarray(d, dtype=float)
-    rho2 = np.einsum("...i,...i->...", d, d)
+    rho2 = dot(d, d)
     rho = np.sqrt(rho2)
     outside = rho > radius
     span = np.sqrt(np.where(outside, rho2 - radius**2, 0.0))
@@ -58,7 +58,7 @@ def end_terms(d, radius: float, sigma: float):
     x, y = d[..., 0], d[..., 1]
     hess_phi = np.stack([np.stack([2 * x * y, y * y - x * x], -1),
                          np.stack([y * y - x * x, -2 * x * y], -1)], -2) / (rho2**2)[..., None, None]
-    rr = np.einsum("...i,...j->...ij", radial, radial)
+    rr = radial[..., :, None] * radial[..., None, :]
     f2 = np.where(outside, radius**2 / (np.maximum(span, MIN_SPAN * radius) * rho2), 0.0)
     hess = radius * sigma * hess_phi + f2[..., None, None] * rr + (span / rho2)[..., None, None] * (EYE - rr)
     return h, grad, hess, span
@@ -118,41 +118,47 @@ class WrappingCable:
 
         p, q, c = x[self.p], x[self.q], x[self.c]
         pq = q - p
-        t = np.clip(np.einsum("mi,mi->m", c - p, pq) / np.maximum(np.einsum("mi,mi->m", pq, pq), 1e-300), 0.0, 1.0)
+        t = np.clip(dot(c - p, pq) / np.maximum(dot(pq, pq), 1e-300), 0.0, 1.0)
         cuts = np.linalg.norm(p + t[:, None] * pq - c, axis=1) < self.radius
         arc = np.mod(self.sense * (tangent(p - c, self.sense) - tangent(q - c, -self.sense)), 2.0 * np.pi)
         return np.where(cuts, arc, 0.0)
 
-    def lengths(self, x) -> np.ndarray:
+    def lengths(self, x, arcs=None) -> np.ndarray:
         """The path length per cable: spans plus arc where wrapped, the chord otherwise."""
-        arc = self.arcs(x)
+        arc = self.arcs(x) if arcs is None else arcs
         dp, dq = x[self.p] - x[self.c], x[self.q] - x[self.c]
-        span = lambda d: np.sqrt(np.maximum(np.einsum("mi,mi->m", d, d) - self.radius**2, 0.0))  # noqa: E731
+        span = lambda d: np.sqrt(np.maximum(dot(d, d) - self.radius**2, 0.0))  # noqa: E731
         straight = chord(x, self.p, self.q)[1]
         return np.where(arc > 0.0, span(dp) + span(dq) + self.radius * arc, straight)
 
-    def tensions(self, x) -> np.ndarray:
+    def tensions(self, x, arcs=None) -> np.ndarray:
         """N = EA (L - L0) / L0 per cable."""
-        return self.EA * (self.lengths(x) - self.rest_length) / self.rest_length
+        return self.EA * (self.lengths(x, arcs) - self.rest_length) / self.rest_length
 
     def terms(self, st: State) -> PointTerms:
-        return self.terms_at(st.x, self.tensions(st.x), self.EA / self.rest_length)
+        arcs = self.arcs(st.x)
+        return self.terms_at(st.x, self.tensions(st.x, arcs), self.EA / self.rest_length, arcs)[0]
 
-    def terms_at(self, x, n, k) -> PointTerms:
+    def terms_at(self, x, n, k, arcs) -> tuple[PointTerms, np.ndarray]:
         """Residual and tangent of the cables at positions ``x`` carrying tensions ``n``
-        with dN/dL = ``k``."""
-        wrapped = self.arcs(x) > 0.0
-        parts = []
+        with dN/dL = ``k``, and dL/dx at each of the terms' force points."""
+        wrapped = arcs > 0.0
+        parts, grads = [], []
         if np.any(~wrapped):
             s = ~wrapped
-            parts.append(line_terms(self.p[s], self.q[s], n[s], k[s], x)[0])
+            t, e, _ = line_terms(self.p[s], self.q[s], n[s], k[s], x)
+            parts.append(t)
+            grads.append(np.concatenate([-e, e]))
         if np.any(wrapped):
             s = wrapped
-            parts.append(self._wrapped_terms(x, self.p[s], self.q[s], self.c[s], n[s], k[s]))
-        return PointTerms.merge(*parts)
+            t, g = self._wrapped_terms(x, self.p[s], self.q[s], self.c[s], n[s], k[s])
+            parts.append(t)
+            grads.append(g)
+        return PointTerms.merge(*parts), np.concatenate(grads)
 
-    def _wrapped_terms(self, x, p, q, c, n, k) -> PointTerms:
-        """Residual N dL/dx and tangent k g g^T + N d2L/dx2 on (p, q, c) of wrapped cables."""
+    def _wrapped_terms(self, x, p, q, c, n, k) -> tuple[PointTerms, np.ndarray]:
+        """Residual N dL/dx and tangent k g g^T + N d2L/dx2 on (p, q, c) of wrapped cables,
+        and g = dL/dx."""
         _, g_p, h_p, _ = end_terms(x[p] - x[c], self.radius, self.sense)
         _, g_q, h_q, _ = end_terms(x[q] - x[c], self.radius, -self.sense)
         grads = {"p": g_p, "q": g_q, "c": -(g_p + g_q)}
@@ -165,10 +171,10 @@ class WrappingCable:
         for (a, b), h in hess.items():
             pi.append(ids[a])
             pj.append(ids[b])
-            pp.append(k[:, None, None] * np.einsum("mi,mj->mij", grads[a], grads[b]) + n[:, None, None] * h)
-        return PointTerms(force_pts=np.concatenate([p, q, c]),
-                          force=np.concatenate([n[:, None] * grads[v] for v in "pqc"]),
-                          pp_i=np.concatenate(pi), pp_j=np.concatenate(pj), pp=np.concatenate(pp))
+            pp.append(k[:, None, None] * outer(grads[a], grads[b]) + n[:, None, None] * h)
+        g = np.concatenate([grads[v] for v in "pqc"])
+        return PointTerms(force_pts=np.concatenate([p, q, c]), force=np.tile(n, 3)[:, None] * g,
+                          pp_i=np.concatenate(pi), pp_j=np.concatenate(pj), pp=np.concatenate(pp)), g
 
 
 class WrappingConnector(WrappingCable):
@@ -184,7 +190,6 @@ class WrappingConnector(WrappingCable):
         return float(self.lengths(x)[0])
 
     def terms(self, st: State) -> PointTerms:
-        t = self.terms_at(st.x, np.array([st.u[self.dof]]), np.zeros(1))
-        unit = self.terms_at(st.x, np.ones(1), np.zeros(1))          # dL/dx: dR/dT
-        t.ps_i, t.ps_s, t.ps = unit.force_pts, np.full(len(unit.force_pts), self.dof), unit.force
+        t, grad = self.terms_at(st.x, np.array([st.u[self.dof]]), np.zeros(1), self.arcs(st.x))
+        t.ps_i, t.ps_s, t.ps = t.force_pts, np.full(len(t.force_pts), self.dof), grad      # dR/dT = dL/dx
         return t

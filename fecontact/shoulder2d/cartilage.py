@@ -117,6 +117,15 @@ class CartilageLayer:
                 "rim_contact": int(on[0] or on[-1]) * (1 if on[0] else -1),
                 "pressure_profile": p}
 
+    def rim_limit(self, st) -> str | None:
+        """Why no equilibrium in the socket lies beyond a converged state: its loaded zone
+        has reached a rim of the glenoid, so that a further increment rolls the head over
+        it; None otherwise."""
+        on = loaded(self.pressures(st))
+        if on[0] or on[-1]:
+            return f"the contact has reached the {'superior' if on[0] else 'inferior'} glenoid rim"
+        return None
+
     def check(self, st) -> str | None:
         if not np.any(st.u[self.contact.mult] > 0):
             return "the head has lost contact with the glenoid (it left the socket)"

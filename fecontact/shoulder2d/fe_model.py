@@ -118,6 +118,13 @@ class ShoulderFE:
         return w
 
     # -- solving --------------------------------------------------------------------------
+    @property
+    def tolerance_N(self) -> float:
+        """The Newton residual tolerance: ``newton_rtol`` of the applied loads, at least
+        ``newton_atol_N``."""
+        loads = self.params.arm_weight_N + self.params.hand_weight_N
+        return max(self.fe.newton_atol_N, self.fe.newton_rtol * loads)
+
     def step(self, alpha_deg: float) -> FEStep:
         gh, st = self.params.split_abduction(alpha_deg)
         return FEStep(float(alpha_deg), float(np.radians(gh)), float(np.radians(st)))
@@ -133,15 +140,18 @@ class ShoulderFE:
         return FEStep(s.alpha_deg, s.alpha_gh, s.alpha_st, self.pointset.positions(u_anchor),
                       self.fe.adaptive_stabilization_N_per_mm)
 
-    def outputs(self, u, alpha_deg: float, step: FEStep | None = None) -> dict:
-        """Result-table values (and diagnostics) of a converged state, with every part's."""
+    def outputs(self, u, alpha_deg: float, step: FEStep | None = None, residual=None) -> dict:
+        """Result-table values (and diagnostics) of a converged state, with every part's;
+        ``residual``: the residual at ``u`` if known (its pin rows are the ball-socket's
+        joint force)."""
         step = step or self.step(alpha_deg)
         st = self.system.state(u, step)
         f_md = self.uel.reference_force(st)
         forces = np.concatenate([[f_md], self.uel.pair_forces(st)])
         hum = self.humerus
         if self.cartilage is None:
-            f_gh = self.system.residual(u, step)[hum[:2]]           # the pin's reaction
+            r = self.system.residual(u, step) if residual is None else residual
+            f_gh = r[hum[:2]]                                        # the pin's reaction
         else:
             f_gh = self.cartilage.head_force(st)
         out = {"alpha_deg": alpha_deg, "alpha_gh_deg": np.degrees(step.alpha_gh),
@@ -165,21 +175,20 @@ class ShoulderFE:
 
     def _march_sweep(self, alpha_deg, system, u0, start, on_step=None, check=True) -> FESweep:
         fe = self.fe
-        opts = NewtonOptions(atol=fe.newton_atol_N, max_iter=fe.newton_max_iter)
-        gap = max(np.max(np.abs(np.diff(np.concatenate([[0.0], alpha_deg])))), 1e-9)
-        march_opts = MarchOptions(min_fraction=fe.min_increment_deg / gap, first_increment=0.25)
+        opts = NewtonOptions(atol=self.tolerance_N, max_iter=fe.newton_max_iter)
+        march_opts = MarchOptions(min_fraction=0.0, min_increment=fe.min_increment_deg, first_increment=0.25)
         t0 = time.perf_counter()
         rows = []
 
         def record(rec: StepRecord):
-            out = self.outputs(rec.x, rec.target, rec.step)
+            out = self.outputs(rec.x, rec.target, rec.step, rec.fun)
             out.update(iterations=rec.nit, increments=rec.increments, converged=True)
             rows.append(out)
             if on_step:
                 on_step(out)
 
         path = LoadPath(alpha_deg, step=self.step, check=self.check if check else None,
-                        stabilized=self.stabilized_step, start=start)
+                        limit=self.limit if check else None, stabilized=self.stabilized_step, start=start)
         res = march(system, path, u0, opts, march_opts, on_step=record)
         return _fe_sweep(rows, res.success, res.message, res.failed_at, res.nit + res.wasted_iterations,
                        time.perf_counter() - t0, [r.x for r in res.steps])
@@ -240,7 +249,7 @@ class ShoulderFE:
         anchor = self.pointset.positions(u)
         u[self.humerus[:2]] += -np.asarray(f_gh) / np.linalg.norm(f_gh) * (max(gaps.min(), 0.0) + 1e-6)
         # the contact is taking over from the spring: a careful line search, more patience
-        opts = NewtonOptions(atol=self.fe.newton_atol_N, max_iter=max(60, self.fe.newton_max_iter),
+        opts = NewtonOptions(atol=self.tolerance_N, max_iter=max(60, self.fe.newton_max_iter),
                              accept_growth=10.0, stall_iterations=30)
         its = pre.nit
         for k in RELEASE_STIFFNESS_N_PER_MM:
@@ -252,6 +261,12 @@ class ShoulderFE:
                                    f"(holding spring {k:g} N/mm): {res.message}")
             u = res.x
         return u, its, None
+
+    def limit(self, u, alpha_deg) -> str | None:
+        """A known limit at a converged state: the contact has reached a glenoid rim."""
+        if self.cartilage is not None:
+            return self.cartilage.rim_limit(self.system.state(u, self.step(alpha_deg)))
+        return None
 
     def check(self, u, alpha_deg) -> str | None:
         """Why a converged state is not an equilibrium in the socket (None if it is)."""

@@ -35,7 +35,9 @@ class FEParameters:
     ``head_radius_mm``, ``articular_radius_mm``, ``bone_radius_mm``, ``cartilage_mid_mm``
     (thickness at the glenoid middle) and ``rim_angle_deg`` of the layer.
 
-    Solver: ``newton_atol_N`` the residual tolerance (N; moments are divided by 100 mm),
+    Solver: the residual tolerance is ``newton_rtol`` times the applied loads (the arm's
+    and the hand's weight), and at least ``newton_atol_N`` (N; moments are divided by
+    100 mm),
     ``newton_max_iter`` iterations per solve, ``min_increment_deg`` the smallest increment
     before a step is given up.
     """
@@ -58,6 +60,7 @@ class FEParameters:
     bone_radius_mm: float = 30.0
     cartilage_mid_mm: float = 2.0
     rim_angle_deg: float = 33.0
+    newton_rtol: float = 1.0e-6
     newton_atol_N: float = 1.0e-7
     newton_max_iter: int = 15
     min_increment_deg: float = 0.25
@@ -74,6 +77,7 @@ class FEParameters:
             "thickness_mm": pos, "head_radius_mm": pos, "articular_radius_mm": pos,
             "bone_radius_mm": pos, "cartilage_mid_mm": pos,
             "rim_angle_deg": dict(low=1.0, high=89.0), "newton_atol_N": pos,
+            "newton_rtol": dict(low=1e-14, high=1e-2),
             "newton_max_iter": dict(low=1, high=1000), "min_increment_deg": pos,
         }
         checks.choice("cable", self.cable, CABLES)
