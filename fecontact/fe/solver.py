@@ -138,7 +138,8 @@ def newton(system, u0, step, options: NewtonOptions | None = None,
 class MarchOptions:
     """Increments between targets: the first try goes straight to the next target
     (``initial`` fraction of the gap), failures halve it down to ``min_fraction`` of the
-    gap or to ``min_increment`` (load units), whichever is larger, ``grow`` multiplies it after a step converging in <= ``easy_iterations``."""
+    gap or to ``min_increment`` (load units), whichever is larger; ``grow`` multiplies it
+    after a step converging in <= ``easy_iterations``."""
 
     initial: float = 1.0
     min_fraction: float = 1.0 / 1024
