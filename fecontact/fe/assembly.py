@@ -117,7 +117,10 @@ class System:
         on_points: list[PointTerms] = []
         for comp in self.components:
             t = comp.terms(st)
-            (on_points if isinstance(t, PointTerms) else out).append(t)
+            if isinstance(t, PointTerms):
+                on_points.append(t)
+            else:
+                out.append(t)
         if on_points:
             merged = PointTerms.merge(*on_points)
             out.append(pull_back(merged, self.points.dofs, self.points.jacobians(u), self.points.curvatures(u)))
