@@ -1,6 +1,7 @@
 """Wall time per Newton iteration (assembly plus sparse solve) of verification case 5 (the
 rigid head pressed into the cartilage layer, 1000 N) on meshes 0.7, 0.35, 0.175 and
-0.0875 mm, and the growth exponent fitted on log-log data against the number of unknowns.
+0.0875 mm, and the growth exponent fitted on log-log data against the number of unknowns,
+for each available sparse solver (the analysis of the pattern done once, as in Newton).
 
 Run: python benchmarks/bench_kernel.py
 """
@@ -9,31 +10,57 @@ import time
 
 import numpy as np
 
+from fecontact.fe.linear_solvers import linear_solver, pardiso_available
 from fecontact.fe.solver import LoadPath, NewtonOptions, march, newton_step
 from fecontact.studies.verification import cartilage_indentation, touching_start
 
-rows = []
-for h in (0.7, 0.35, 0.175, 0.0875):
-    ind = cartilage_indentation(h, 1000.0)
-    res = march(ind.system, LoadPath(np.geomspace(0.0125, 1.0, 6)), touching_start(ind), NewtonOptions(atol=1e-6))
-    u = res.steps[-1].x
-    S = ind.system
-    f = S.free
-    reps = 5
+REPS = 5
+
+
+def converged_states():
+    states = {}
+    for h in (0.7, 0.35, 0.175, 0.0875):
+        ind = cartilage_indentation(h, 1000.0)
+        res = march(ind.system, LoadPath(np.geomspace(0.0125, 1.0, 6)), touching_start(ind),
+                    NewtonOptions(atol=1e-6))
+        states[h] = (ind.system, res.steps[-1].x)
+    return states
+
+
+def per_iteration(system, u):
+    """(assembly s, solve s) per iteration, the solver's analysis done beforehand."""
+    r, k = system.assemble_free(u, 1.0)
+    newton_step(system, k, r)
     t_asm = t_sol = 0.0
-    for _ in range(reps):
+    for _ in range(REPS):
         t0 = time.perf_counter()
-        r, k = S.assemble(u, 1.0)
+        r, k = system.assemble_free(u, 1.0)
         t1 = time.perf_counter()
-        newton_step(k, r, f)
-        t2 = time.perf_counter()
+        newton_step(system, k, r)
         t_asm += t1 - t0
-        t_sol += t2 - t1
-    rows.append((h, S.n, t_asm / reps, t_sol / reps))
-    print(f"mesh {h:6.4f} mm: {S.n:7d} unknowns, assembly {1e3 * t_asm / reps:8.2f} ms, "
-          f"solve {1e3 * t_sol / reps:8.2f} ms, per iteration {1e3 * (t_asm + t_sol) / reps:8.2f} ms")
-n = np.array([r[1] for r in rows], dtype=float)
-total = np.array([r[2] + r[3] for r in rows])
-print(f"fitted growth: time per iteration ~ n^{np.polyfit(np.log(n), np.log(total), 1)[0]:.2f} "
-      f"(assembly ^{np.polyfit(np.log(n), np.log([r[2] for r in rows]), 1)[0]:.2f}, "
-      f"solve ^{np.polyfit(np.log(n), np.log([r[3] for r in rows]), 1)[0]:.2f})")
+        t_sol += time.perf_counter() - t1
+    return t_asm / REPS, t_sol / REPS
+
+
+def main():
+    states = converged_states()
+    for name in ["superlu"] + (["pardiso"] if pardiso_available() else []):
+        rows = []
+        for h, (system, u) in states.items():
+            system._solver = linear_solver(name)
+            t_asm, t_sol = per_iteration(system, u)
+            rows.append((system.n, t_asm, t_sol))
+            print(f"{name:8s} mesh {h:6.4f} mm: {system.n:7d} unknowns, assembly {1e3 * t_asm:8.2f} ms, "
+                  f"solve {1e3 * t_sol:8.2f} ms, per iteration {1e3 * (t_asm + t_sol):8.2f} ms")
+        n, asm, sol = (np.array(c, dtype=float) for c in zip(*rows))
+        print(f"{name:8s} fitted growth: time per iteration ~ n^{growth(n, asm + sol):.2f} "
+              f"(assembly ^{growth(n, asm):.2f}, solve ^{growth(n, sol):.2f})")
+
+
+def growth(n, t) -> float:
+    """The exponent of a power law fitted on log-log data."""
+    return float(np.polyfit(np.log(n), np.log(t), 1)[0])
+
+
+if __name__ == "__main__":
+    main()

@@ -12,6 +12,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .contribution import Component, DofTerms, OwnsUnknowns, PointTerms, State, pull_back
+from .linear_solvers import LinearSolver, linear_solver
 from .points import PointSet
 
 
@@ -56,22 +57,37 @@ class DofMap:
 
 
 class TripletAssembler:
-    """COO triplets -> CSR, with the pattern (and the triplet -> entry map) cached."""
+    """COO triplets -> CSR, with the pattern (and the triplet -> entry map) cached.
 
-    def __init__(self, n: int):
+    With ``keep`` (the DOFs to keep, e.g. the free ones), the matrix assembled is the block
+    of those rows and columns, numbered in their order: the triplets of other DOFs are
+    dropped by the cached map, so the block is never cut out of the whole matrix."""
+
+    def __init__(self, n: int, keep=None):
         self.n = n
+        self._local = np.arange(n)
+        if keep is not None:
+            self._local = np.full(n, -1)
+            self._local[np.asarray(keep, dtype=np.int64)] = np.arange(len(keep))
+        self.size = int(self._local.max(initial=-1)) + 1
         self._rows = self._cols = None
+
+    def _build(self, rows, cols) -> None:
+        r, c = self._local[rows], self._local[cols]
+        self._take = np.nonzero((r >= 0) & (c >= 0))[0]
+        m = self.size
+        key = r[self._take] * m + c[self._take]
+        uniq, self._inv = np.unique(key, return_inverse=True)
+        self._indices = (uniq % m).astype(np.int32)
+        self._indptr = np.searchsorted(uniq // m, np.arange(m + 1)).astype(np.int32)
+        self._rows, self._cols = rows.copy(), cols.copy()
 
     def __call__(self, rows, cols, vals) -> sp.csr_matrix:
         if self._rows is None or len(rows) != len(self._rows) or not (
                 np.array_equal(rows, self._rows) and np.array_equal(cols, self._cols)):
-            key = rows * self.n + cols
-            uniq, self._inv = np.unique(key, return_inverse=True)
-            self._indices = (uniq % self.n).astype(np.int32)
-            self._indptr = np.searchsorted(uniq // self.n, np.arange(self.n + 1)).astype(np.int32)
-            self._rows, self._cols = rows.copy(), cols.copy()
-        data = np.bincount(self._inv, weights=vals, minlength=len(self._indices))
-        return sp.csr_matrix((data, self._indices, self._indptr), shape=(self.n, self.n))
+            self._build(rows, cols)
+        data = np.bincount(self._inv, weights=vals[self._take], minlength=len(self._indices))
+        return sp.csr_matrix((data, self._indices, self._indptr), shape=(self.size, self.size))
 
 
 class System:
@@ -93,10 +109,12 @@ class System:
 
     ``fixed``: DOFs prescribed by Dirichlet conditions (their values live in u);
     ``weights``: per-DOF factors that make residual entries comparable to forces (N) in the
-    convergence test (e.g. 1/length for moment rows).
+    convergence test (e.g. 1/length for moment rows). ``solver``: the sparse direct solver
+    of the Newton corrections ('auto', 'pardiso', 'superlu'; see ``linear_solvers``).
     """
 
-    def __init__(self, dofmap: DofMap, points: PointSet, components: list[Component], fixed=(), weights=None):
+    def __init__(self, dofmap: DofMap, points: PointSet, components: list[Component], fixed=(), weights=None,
+                 solver: str = "auto"):
         self.dofmap = dofmap
         self.points = points if points.frozen else points.freeze()
         self.components = list(components)
@@ -105,6 +123,18 @@ class System:
         self.free = np.setdiff1d(np.arange(self.n), self.fixed)
         self.weights = np.ones(self.n) if weights is None else np.asarray(weights, dtype=float)
         self._assembler = TripletAssembler(self.n)
+        self._free_assembler = TripletAssembler(self.n, self.free)
+        self.linear_solver = solver
+        self._solver: LinearSolver | None = None
+
+    @property
+    def solver(self) -> LinearSolver:
+        """The sparse direct solver of the Newton corrections (made on first use)."""
+        if self._solver is None:
+            self._solver = linear_solver(self.linear_solver, len(self.free))
+        return self._solver
+
+
 
     def state(self, u, step) -> State:
         return State(u, self.points.positions(u), step)
@@ -134,6 +164,14 @@ class System:
 
     def assemble(self, u, step):
         """(R, K) at ``u``; K as CSR with a cached pattern."""
+        return self._assemble(u, step, self._assembler)
+
+    def assemble_free(self, u, step):
+        """(R, K_ff) at ``u``: the whole residual (its fixed rows hold the reactions) and
+        the Jacobian's block of the free DOFs, assembled directly."""
+        return self._assemble(u, step, self._free_assembler)
+
+    def _assemble(self, u, step, assembler):
         ts = self.terms(u, step)
         r = np.zeros(self.n)
         for t in ts:
@@ -141,4 +179,4 @@ class System:
         rows = np.concatenate([t.rows for t in ts])
         cols = np.concatenate([t.cols for t in ts])
         vals = np.concatenate([t.vals for t in ts])
-        return r, self._assembler(rows, cols, vals)
+        return r, assembler(rows, cols, vals)

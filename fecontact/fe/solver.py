@@ -16,7 +16,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import scipy.sparse.linalg as spla
 
 from ..result import Result
 
@@ -58,12 +57,10 @@ def _newton_result(x, success: bool, message: str, nit: int, residuals=(), incre
                         increments=list(increments))
 
 
-def newton_step(k, r, free) -> np.ndarray:
-    """The Newton correction on the free unknowns: K_ff du = -R_f by sparse LU, without the
-    explicit zeros of the fixed pattern (SuperLU would factor them)."""
-    kff = k[free][:, free].tocsc()
-    kff.eliminate_zeros()
-    return spla.spsolve(kff, -r[free])
+def newton_step(system, kff, r) -> np.ndarray:
+    """The Newton correction on the free unknowns: K_ff du = -R_f by the system's sparse
+    direct solver."""
+    return system.solver.solve(kff, -r[system.free])
 
 
 def newton(system, u0, step, options: NewtonOptions | None = None,
@@ -94,14 +91,14 @@ def newton(system, u0, step, options: NewtonOptions | None = None,
     free, w = system.free, system.weights[system.free]
     hist: list[float] = []
     incs: list[float] = []
-    r, k = system.assemble(u, step)
+    r, k = system.assemble_free(u, step)
     norm = float(np.max(np.abs(w * r[free]))) if free.size else 0.0
     hist.append(norm)
     if not np.isfinite(norm):
         return _newton_result(u, False, "residual is not finite at the start", 0, hist, incs)
     for it in range(1, opt.max_iter + 1):
         try:
-            du = newton_step(k, r, free)
+            du = newton_step(system, k, r)
         except RuntimeError as err:                       # exactly singular factor
             return _newton_result(u, False, f"singular Jacobian ({err})", it - 1, hist, incs)
         if not np.all(np.isfinite(du)):
@@ -112,7 +109,7 @@ def newton(system, u0, step, options: NewtonOptions | None = None,
         for _ in range(opt.max_backtracks + 1):
             trial = u.copy()
             trial[free] += scale * du
-            r_t, k_t = system.assemble(trial, step)
+            r_t, k_t = system.assemble_free(trial, step)
             n_t = float(np.max(np.abs(w * r_t[free])))
             if np.isfinite(n_t) and (n_t < opt.accept_growth * merit0 or n_t <= opt.atol):
                 break

@@ -103,7 +103,7 @@ class ShoulderFE:
         self.parts += list(parts)
         components = [c for part in self.parts for c in part.build(self)]
         self.system = System(self.dofmap, self.pointset, components, fixed=self._fixed_dofs(),
-                             weights=self._residual_weights())
+                             weights=self._residual_weights(), solver=self.fe.linear_solver)
         self.u0 = np.zeros(self.dofmap.size)
 
     def _fixed_dofs(self) -> list[int]:
@@ -237,7 +237,8 @@ class ShoulderFE:
         moved against F_GH just past its nearest articular node, then the spring softens).
         Returns (state, Newton iterations, None) or (None, iterations, why it failed)."""
         pinned = System(self.dofmap, self.pointset, self.system.components,
-                        fixed=np.concatenate([self.system.fixed, self.humerus[:2]]), weights=self.system.weights)
+                        fixed=np.concatenate([self.system.fixed, self.humerus[:2]]), weights=self.system.weights,
+                        solver=self.fe.linear_solver)
         pre = self._march_sweep(np.array([seed]), pinned, self.u0, 0.0, check=False)
         if not pre.success:
             return None, pre.nit, f"the ball-socket start at {seed:g} deg failed: {pre.message}"

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core import checks
+from ..fe.linear_solvers import SOLVERS
 
 CABLES = ("analytic", "chain")
 
@@ -35,7 +36,9 @@ class FEParameters:
     ``head_radius_mm``, ``articular_radius_mm``, ``bone_radius_mm``, ``cartilage_mid_mm``
     (thickness at the glenoid middle) and ``rim_angle_deg`` of the layer.
 
-    Solver: the residual tolerance is ``newton_rtol`` times the applied loads (the arm's
+    Solver: ``linear_solver`` the sparse direct solver of the Newton corrections ('auto':
+    PARDISO where MKL loads and the model is large, else SciPy's SuperLU; 'pardiso';
+    'superlu'); the residual tolerance is ``newton_rtol`` times the applied loads (the arm's
     and the hand's weight), and at least ``newton_atol_N`` (N; moments are divided by
     100 mm),
     ``newton_max_iter`` iterations per solve, ``min_increment_deg`` the smallest increment
@@ -61,6 +64,7 @@ class FEParameters:
     cartilage_mid_mm: float = 2.0
     rim_angle_deg: float = 33.0
     newton_rtol: float = 1.0e-6
+    linear_solver: str = "auto"
     newton_atol_N: float = 1.0e-7
     newton_max_iter: int = 15
     min_increment_deg: float = 0.25
@@ -81,6 +85,7 @@ class FEParameters:
             "newton_max_iter": dict(low=1, high=1000), "min_increment_deg": pos,
         }
         checks.choice("cable", self.cable, CABLES)
+        checks.choice("linear_solver", self.linear_solver, SOLVERS)
         checks.frozen_numbers(self, spec, integers=("newton_max_iter",))
         self._check_size()
         if self.articular_radius_mm <= self.head_radius_mm:

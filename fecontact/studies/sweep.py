@@ -37,7 +37,8 @@ def sweep_angles(start: float, stop: float, step: float) -> np.ndarray:
         raise InputError("--step", f"{step:g} deg not allowed: the step must be > 0 deg")
     if start > stop:
         raise InputError("--from", f"{start:g} deg is above --to ({stop:g} deg): the sweep must go upwards")
-    n = math.floor((stop - start) / step + 1e-9) + 1
+    count = (stop - start) / step
+    n = math.floor(count + 1e-9) + 1 if math.isfinite(count) else math.inf
     checks.fits_in_memory("--step", n, BYTES_PER_ANGLE, f"{step:g} deg from {start:g} to {stop:g} deg gives angles",
                           lambda most: f"a step of at least {(stop - start) / max(most - 1, 1):.3g} deg")
     return start + step * np.arange(int(n))
