@@ -129,3 +129,21 @@ def test_contact_width_of_a_hertzian_profile():
         noisy = p.copy()
         noisy[[0, -1]] = 1e-12
         assert layer.contact_width(noisy) == pytest.approx(layer.contact_width(p), abs=1e-12)
+
+
+def test_nearly_incompressible_layer_seats_and_converges_as_nu_goes_to_half():
+    """nu = 0.4999 (K = 18 000 MPa): the head is seated at nu = 0.49 and the layer
+    stiffened by continuation. The translation converges as nu -> 0.5: each tenfold
+    step of 0.5 - nu changes it at least five times less than the one before."""
+    from fecontact.fe.materials import NeoHookean
+    from fecontact.shoulder2d.fe_parameters import FEParameters
+
+    angles = np.array([30.0, 60.0, 90.0])
+    translations = []
+    for nu in (0.49, 0.499, 0.4999):
+        k = NeoHookean.from_poisson(1.8, nu).bulk_modulus
+        sweep = ShoulderFE(P, FEParameters(bulk_modulus_MPa=k), head="free").sweep(angles)
+        assert sweep.success, (nu, sweep.message)
+        translations.append(sweep.table()["translation_mm"])
+    first, second = np.abs(translations[1] - translations[0]), np.abs(translations[2] - translations[1])
+    assert np.all(second < first / 5.0), (first, second)

@@ -63,7 +63,8 @@ class CartilageLayer:
         lam = dm.add("head_contact", len(pts))
         # complementarity scale ~ the layer's contact stiffness per node (N/mm): keeps the
         # active-set decisions balanced from compressible to nearly incompressible layers
-        k = self.material.bulk_modulus * self.thickness_mm * fe.mesh_size_mm / fe.cartilage_mid_mm
+        self._scale_per_bulk = self.thickness_mm * fe.mesh_size_mm / fe.cartilage_mid_mm
+        k = self.material.bulk_modulus * self._scale_per_bulk
         self.contact = CircleContact(pts, head_centre, self.head_radius_mm, lam, complementarity_scale=k,
                                      gap_tolerance=1e-8)
         self.fixed_dofs = self.cont.node_dofs(node_set(self.mesh, "bone")).ravel()
@@ -75,6 +76,13 @@ class CartilageLayer:
         return self
 
     # -- outputs ----------------------------------------------------------------------------
+    def set_bulk_modulus(self, bulk_modulus: float) -> None:
+        """Change the layer's bulk modulus in place (the continuation that seats the head
+        in a nearly incompressible layer), with the contact's complementarity scale."""
+        self.material = NeoHookean(self.material.c10, bulk_modulus)
+        self.cont.material = self.material
+        self.contact.k = bulk_modulus * self._scale_per_bulk
+
     def head_force(self, st) -> np.ndarray:
         """Force of the glenoid on the humerus: minus the sum of the circle's forces on the
         articular nodes."""

@@ -33,6 +33,8 @@ MOMENT_LENGTH_MM = 100.0          # moments divided by this in the convergence t
 SLACK_TENSION_N = 5.0             # below this MD tension a failed step is retried stabilised
 SEED_MIN_DEG = 10.0               # the free head is released into contact at this angle or above
 RELEASE_STIFFNESS_N_PER_MM = (1e4, 3e3, 1e3, 3e2, 1e2, 30.0, 10.0, 3.0, 1.0, 0.3, 0.1, 0.0)
+SEAT_BULK_RATIO = 50.0            # K / mu of the layer the head is released into (nu 0.49)
+BULK_STEP = 3.0                   # the largest factor on K per continuation step beyond it
 
 
 @dataclass(frozen=True)
@@ -235,6 +237,10 @@ class ShoulderFE:
         """Solve the ball-socket model up to ``seed`` deg, then release the head into
         contact: a spring holds it at the pin while the contact takes over (the head is
         moved against F_GH just past its nearest articular node, then the spring softens).
+        A layer stiffer in bulk than ``SEAT_BULK_RATIO`` times its shear modulus (nu above
+        0.49) is seated at that ratio and then brought to its own bulk modulus by
+        continuation, a factor of at most ``BULK_STEP`` per solve: released directly, the
+        nearly incompressible layer's contact does not settle (nu = 0.4999).
         Returns (state, Newton iterations, None) or (None, iterations, why it failed)."""
         pinned = System(self.dofmap, self.pointset, self.system.components,
                         fixed=np.concatenate([self.system.fixed, self.humerus[:2]]), weights=self.system.weights,
@@ -242,24 +248,56 @@ class ShoulderFE:
         pre = self._march_sweep(np.array([seed]), pinned, self.u0, 0.0, check=False)
         if not pre.success:
             return None, pre.nit, f"the ball-socket start at {seed:g} deg failed: {pre.message}"
-        u = pre.states[-1].copy()
+        layer = self.cartilage
+        assert layer is not None                              # a free head has its layer
+        target = layer.material.bulk_modulus
+        seat = min(target, SEAT_BULK_RATIO * 2.0 * layer.material.c10)
+        layer.set_bulk_modulus(seat)
+        try:
+            u, its, failure = self._release(pinned, pre.states[-1].copy(), seed)
+            if failure is None and target > seat:
+                u, more, failure = self._stiffen(u, seed, seat, target)
+                its += more
+        finally:
+            layer.set_bulk_modulus(target)
+        return u, pre.nit + its, failure
+
+    def _release_options(self) -> NewtonOptions:
+        # the contact is taking over from the spring: a careful line search, more patience
+        return NewtonOptions(atol=self.tolerance_N, max_iter=max(60, self.fe.newton_max_iter),
+                             accept_growth=10.0, stall_iterations=30)
+
+    def _release(self, pinned: System, u, seed: float):
+        """From the pinned state ``u`` at ``seed`` deg, the head released into contact."""
         base = self.step(seed)
-        assert self.cartilage is not None                     # a free head has its layer
+        assert self.cartilage is not None
         f_gh = pinned.residual(u, base)[self.humerus[:2]]      # the pin's reaction
         gaps = self.cartilage.contact.gaps(self.system.state(u, base))
         anchor = self.pointset.positions(u)
         u[self.humerus[:2]] += -np.asarray(f_gh) / np.linalg.norm(f_gh) * (max(gaps.min(), 0.0) + 1e-6)
-        # the contact is taking over from the spring: a careful line search, more patience
-        opts = NewtonOptions(atol=self.tolerance_N, max_iter=max(60, self.fe.newton_max_iter),
-                             accept_growth=10.0, stall_iterations=30)
-        its = pre.nit
+        its = 0
         for k in RELEASE_STIFFNESS_N_PER_MM:
             step = FEStep(base.alpha_deg, base.alpha_gh, base.alpha_st, release_anchor=anchor, release_N_per_mm=k)
-            res = newton(self.system, u, step, opts)
+            res = newton(self.system, u, step, self._release_options())
             its += res.nit
             if not res.success:
                 return None, its, (f"releasing the head into contact at {seed:g} deg failed "
                                    f"(holding spring {k:g} N/mm): {res.message}")
+            u = res.x
+        return u, its, None
+
+    def _stiffen(self, u, seed: float, start: float, target: float):
+        """The seated state carried from bulk modulus ``start`` to ``target`` (MPa)."""
+        assert self.cartilage is not None
+        steps = int(np.ceil(np.log(target / start) / np.log(BULK_STEP)))
+        its = 0
+        for k in np.geomspace(start, target, steps + 1)[1:]:
+            self.cartilage.set_bulk_modulus(float(k))
+            res = newton(self.system, u, self.step(seed), self._release_options())
+            its += res.nit
+            if not res.success:
+                return None, its, (f"stiffening the seated layer to K = {k:.4g} MPa at {seed:g} deg failed: "
+                                   f"{res.message}")
             u = res.x
         return u, its, None
 
