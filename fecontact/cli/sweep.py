@@ -72,8 +72,8 @@ def _exit_code(res, out) -> int:
         return options.EXIT_SOLVER
     if meta.get("only_known_limits"):
         print(f"note: no solution at {', '.join(f'{a:g}' for a in meta['unsolved_deg'])} deg, the "
-              "model's known limits (no equilibrium in the socket at the lowest angles; slack "
-              f"muscles at 180 deg); see sweep.json: {meta['message']}", file=sys.stderr)
+              "model's known limits (no equilibrium in the socket at the lowest and highest angles); "
+              f"see sweep.json: {meta['message']}", file=sys.stderr)
         return options.EXIT_OK
     print(f"fecontact: solver failure: {meta['message']} (the converged angles are kept "
           f"in {out})", file=sys.stderr)

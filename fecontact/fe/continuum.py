@@ -73,6 +73,7 @@ class HyperelasticContinuum:
         self.G = np.array([b.basis[i][0].grad for i in range(nloc)])
         self.dx = b.dx * self.thickness                         # (ne, nq), fixed
         self.volume = self.dx.sum(axis=1)
+        self.Gdx = self.G * self.dx                             # the gradients weighted, fixed
         self.place(offset)
 
     def place(self, first: int) -> None:
@@ -120,14 +121,14 @@ class HyperelasticContinuum:
         F, j, fit, theta, p = self._fields(u)
         mat = self.material
         P = mat.iso_stress(F) + p * j * fit
-        res = np.einsum("aijen,ijen,en->ea", self.G, P, self.dx)
+        res = np.einsum("aijen,ijen->ea", self.Gdx, P)
         A = mat.iso_tangent(F) + mat.volumetric_geometric_tangent(F, p)
         if not self.mean_dilatation:
             A = A + mat.bulk_modulus * j * j * np.einsum("ijen,klen->ijklen", fit, fit)
         GA = np.einsum("ijklen,bklen->bijen", A, self.G)
-        K = np.einsum("aijen,bijen,en->eab", self.G, GA, self.dx)
+        K = np.einsum("aijen,bijen->eab", self.Gdx, GA)
         if self.mean_dilatation:
-            bvec = np.einsum("aijen,ijen,en->ea", self.G, j * fit, self.dx)
+            bvec = np.einsum("aijen,ijen->ea", self.Gdx, j * fit)
             K += (mat.bulk_modulus / self.volume)[:, None, None] * np.einsum("ea,eb->eab", bvec, bvec)
         return DofTerms(self.res_dofs, res.ravel(), self.rows, self.cols, K.ravel())
 

@@ -6,8 +6,6 @@ import numpy as np
 
 from ..core.joint_force import RIM_ANGLE_DEG
 from ..result import StudyResult
-from ..stability.formulations import Stability
-from ..studies.stability_study import label_of
 
 
 def validation_markdown(res: StudyResult) -> str:
@@ -33,6 +31,9 @@ def validation_markdown(res: StudyResult) -> str:
 
 def stability_markdown(rows) -> str:
     """One line per task and formulation of the stability study against the in vivo force."""
+    from ..stability.formulations import Stability  # the stability family only where reported
+    from ..studies.stability_study import label_of
+
     lines = ["| task | formulation | RMSE (%BW) | max over / under (%BW) | peak / measured (%BW) | mean direction "
              "(si, ap) / measured | inside circle | on perimeter | rotator cuff share | max reserve (N m) | "
              "ms per frame |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]

@@ -32,7 +32,6 @@ from dataclasses import dataclass
 from importlib import resources
 
 import numpy as np
-from scipy.signal import butter, filtfilt
 
 from ..errors import InputError
 from .movements import Motion, from_angles, read_angles
@@ -86,6 +85,9 @@ def read_forces(path) -> tuple[np.ndarray, np.ndarray]:
 
 
 def lowpass(t, x, cutoff_hz: float = LOWPASS_HZ):
+    """4th-order zero-phase Butterworth low-pass of the columns of x sampled at times t."""
+    from scipy.signal import butter, filtfilt  # 0.7 s to import: only where filtering
+
     fs = 1.0 / np.median(np.diff(t))
     b, a = butter(4, cutoff_hz / (fs / 2))
     return filtfilt(b, a, x, axis=0)
