@@ -2,11 +2,13 @@
 rigid head pressed into the cartilage layer, 1000 N) on meshes 0.7, 0.35, 0.175 and
 0.0875 mm, and the growth exponent fitted on log-log data against the number of unknowns,
 for each available sparse solver (the analysis of the pattern done once, as in Newton).
+Writes docs/figures/kernel_scaling.png.
 
 Run: python benchmarks/bench_kernel.py
 """
 
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -15,6 +17,7 @@ from fecontact.fe.solver import LoadPath, NewtonOptions, march, newton_step
 from fecontact.studies.verification import cartilage_indentation, touching_start
 
 REPS = 5
+FIGURE = Path(__file__).resolve().parents[1] / "docs" / "figures" / "kernel_scaling.png"
 
 
 def converged_states():
@@ -44,6 +47,7 @@ def per_iteration(system, u):
 
 def main():
     states = converged_states()
+    curves = {}
     for name in ["superlu"] + (["pardiso"] if pardiso_available() else []):
         rows = []
         for h, (system, u) in states.items():
@@ -55,6 +59,28 @@ def main():
         n, asm, sol = (np.array(c, dtype=float) for c in zip(*rows))
         print(f"{name:8s} fitted growth: time per iteration ~ n^{growth(n, asm + sol):.2f} "
               f"(assembly ^{growth(n, asm):.2f}, solve ^{growth(n, sol):.2f})")
+        curves[name] = (n, asm, sol)
+    figure(curves)
+
+
+def figure(curves):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    for name, (n, asm, sol) in curves.items():
+        ax.loglog(n, 1e3 * (asm + sol), "o-", label=f"{name}: per iteration, n^{growth(n, asm + sol):.2f}")
+        ax.loglog(n, 1e3 * sol, "x--", label=f"{name}: solve, n^{growth(n, sol):.2f}")
+    ax.set_xlabel("unknowns (meshes 0.7 to 0.0875 mm)")
+    ax.set_ylabel("ms")
+    ax.legend(fontsize=8)
+    ax.set_title("cost of a Newton iteration")
+    fig.tight_layout()
+    FIGURE.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(FIGURE, dpi=110)
+    print(f"figure: {FIGURE}")
 
 
 def growth(n, t) -> float:

@@ -104,3 +104,27 @@ def test_truss_force_is_ea_strain(tension_only):
     bars = Truss([a, a], [b, c], [4.0, 2.5], [100.0, 80.0], tension_only=tension_only)
     taut, slack = 100.0 * (5.0 - 4.0) / 4.0, 80.0 * (2.0 - 2.5) / 2.5
     assert bars.axial_forces(x) == pytest.approx([taut, 0.0 if tension_only else slack], rel=1e-14)
+
+
+def test_march_jumps_over_a_fold_of_the_solution_path():
+    """R(x, t) = x^3 - x - t: the lower branch ends at a fold (t = 2 / (3 sqrt 3) = 0.385),
+    where the solution jumps to the upper branch. Cutting the increment back cannot pass
+    the fold; the last try at the target itself, from the converged state, does."""
+    from fecontact.fe.contribution import DofTerms
+    from fecontact.fe.solver import LoadPath, MarchOptions, NewtonOptions, march
+
+    class Cubic:
+        def terms(self, st):
+            x = st.u[0]
+            return DofTerms(np.array([0]), np.array([x**3 - x - st.step]), np.array([0]), np.array([0]),
+                            np.array([3 * x**2 - 1]))
+
+    dm = DofMap()
+    dm.add("x", 1)
+    system = System(dm, PointSet(), [Cubic()])
+    res = march(system, LoadPath([0.0, 0.3, 0.5], start=-1.0), np.array([-1.3247]),
+                NewtonOptions(atol=1e-12, max_iter=8, stall_iterations=8), MarchOptions(min_fraction=1e-3))
+    assert res.success, res.message
+    x = res.steps[-1].x[0]
+    assert x**3 - x - 0.5 == pytest.approx(0.0, abs=1e-10) and x > 1.0      # the upper branch
+    assert res.steps[1].x[0] < -0.58                                        # still on the lower one at 0.3

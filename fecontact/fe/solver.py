@@ -10,6 +10,7 @@ failure stops with a message saying where and why, keeping every converged targe
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -141,6 +142,7 @@ class MarchOptions:
     initial: float = 1.0
     min_fraction: float = 1.0 / 1024
     min_increment: float = 0.0     # the smallest increment (load units), whatever the gap
+    limit_increment: float = np.inf  # a failed increment this small (load units) lets a known limit end the march
     grow: float = 2.0
     easy_iterations: int = 6
     max_gap: float = np.inf        # largest load increment attempted (load units)
@@ -203,8 +205,10 @@ class LoadPath:
     limit : callable or None
         ``limit(u, t)``: a known limit at the converged state u (load t) beyond which no
         solution exists (e.g. the contact has reached the socket's rim), or None. Consulted
-        when an increment beyond it fails: the march then stops there and says why, instead
-        of cutting the increment back to its minimum.
+        when an increment beyond it of at most ``MarchOptions.limit_increment`` fails: the
+        march then stops there and says why, instead of cutting the increment back to its
+        minimum (larger failed increments are cut back first: a state at the limit may
+        still have solutions a smaller step away).
     stabilized : callable or None
         ``stabilized(t, u_anchor)``: a step object with stabilisation anchored at
         ``u_anchor`` to retry a failed increment with, or None where no retry applies.
@@ -260,16 +264,17 @@ def march(system, path: LoadPath, u0, newton_options: NewtonOptions | None = Non
             nit += n
             res_hist.extend(hist)
             if not res.success:
-                known = path.limit(u_cur, t_cur) if path.limit and steps else None
-                if known:
-                    return _march_result(steps, False, f"at {t_try:g}: no solution beyond {t_cur:g}: {known}",
-                                         t_try, res, nit)
                 frac *= 0.5
-                if gap == 0.0 or frac < opt.min_fraction or frac * abs(gap) < opt.min_increment:
-                    return _march_result(steps, False, f"at {t_try:g}: {res.message} (increment cut "
-                                         f"back to {frac * 2 * abs(gap):.3g} without convergence)",
-                                         t_try, res, nit)
-                continue
+                outcome = _when_failed(system, path, opt, steps, res, (t_cur, t_try, target, gap, frac), u_cur,
+                                       newton_options)
+                if isinstance(outcome, str):
+                    return _march_result(steps, False, outcome, t_try, res, nit)
+                if outcome is None:
+                    continue
+                res, step, n, hist = outcome                 # the jump to the target converged
+                nit += n
+                res_hist.extend(hist)
+                t_try = target
             reason = path.check(res.x, t_try) if path.check else None
             if reason:
                 return _march_result(steps, False, f"at {t_try:g}: {reason}", t_try, res, nit)
@@ -286,6 +291,31 @@ def march(system, path: LoadPath, u0, newton_options: NewtonOptions | None = Non
             on_step(rec)
         t_prev, u_prev = t_cur, u_cur
     return _march_result(steps, True, "all targets converged")
+
+
+def _when_failed(system, path: LoadPath, opt: MarchOptions, steps, failed, loads, u_cur, options):
+    """After a failed increment (``loads``: current, tried and target load, the target's gap
+    and the halved fraction): None to retry with the halved increment; the message that ends
+    the march (a known limit, or the smallest increment reached); or, where a last try at
+    the target itself straight from the converged state succeeds, its ``_solve_increment``
+    outcome (where the solution path jumps, as when an active set snaps through, the loads
+    in between have no nearby solution)."""
+    t_cur, t_try, target, gap, frac = loads
+    small = abs(t_try - t_cur) <= opt.limit_increment
+    known = path.limit(u_cur, t_cur) if path.limit and steps and small else None
+    last = gap == 0.0 or frac < opt.min_fraction or frac * abs(gap) < opt.min_increment
+    if not (known or last):
+        return None
+    if t_try != target:                           # a jump may take more iterations: twice the patience
+        base = options or NewtonOptions()
+        patient = dataclasses.replace(base, max_iter=2 * base.max_iter, stall_iterations=2 * base.stall_iterations)
+        jump = _solve_increment(system, path, target, u_cur, [], patient)
+        if jump[0].success:
+            return jump
+    if known:
+        return f"at {t_try:g}: no converged solution beyond {t_cur:g}: {known}"
+    return (f"at {t_try:g}: {failed.message} (increment cut back to {frac * 2 * abs(gap):.3g} "
+            "without convergence)")
 
 
 def _next_value(t_cur: float, target: float, gap: float, frac: float, converged: int, opt: MarchOptions) -> float:

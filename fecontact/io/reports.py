@@ -17,8 +17,8 @@ def validation_markdown(res: StudyResult) -> str:
           "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for name, c in res.parts["cases"].items():
         worst = max(c["max_rel"].values())
-        md.append(f"| {name} | {100 * c['max_rel']['F_MD_N']:.4f} | {100 * c['max_rel']['F_GH_N']:.4f} | "
-                  f"{100 * worst:.4f} | {c['max_contact_angle_diff_deg']:.2e} | {c['iterations']} | "
+        md.append(f"| {name} | {100 * c['max_rel']['F_MD_N']:.2e} | {100 * c['max_rel']['F_GH_N']:.2e} | "
+                  f"{100 * worst:.2e} | {c['max_contact_angle_diff_deg']:.2e} | {c['iterations']} | "
                   f"{c['wall_s']:.1f} | {'yes' if c['success'] else 'no: ' + c['message']} |")
     ref = res.parts["refinement"]
     md += ["", "Refinement of the cable chains (unloaded, 2 degree steps):", "",

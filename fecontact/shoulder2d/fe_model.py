@@ -31,6 +31,7 @@ from .parameters import ShoulderParameters
 
 MOMENT_LENGTH_MM = 100.0          # moments divided by this in the convergence test
 SLACK_TENSION_N = 5.0             # below this MD tension a failed step is retried stabilised
+LIMIT_INCREMENT_DEG = 1.0        # a failed step this small from a state at a glenoid rim ends the march
 SEED_MIN_DEG = 10.0               # the free head is released into contact at this angle or above
 RELEASE_STIFFNESS_N_PER_MM = (1e4, 3e3, 1e3, 3e2, 1e2, 30.0, 10.0, 3.0, 1.0, 0.3, 0.1, 0.0)
 SEAT_BULK_RATIO = 50.0            # K / mu of the layer the head is released into (nu 0.49)
@@ -178,7 +179,8 @@ class ShoulderFE:
     def _march_sweep(self, alpha_deg, system, u0, start, on_step=None, check=True) -> FESweep:
         fe = self.fe
         opts = NewtonOptions(atol=self.tolerance_N, max_iter=fe.newton_max_iter)
-        march_opts = MarchOptions(min_fraction=0.0, min_increment=fe.min_increment_deg, first_increment=0.25)
+        march_opts = MarchOptions(min_fraction=0.0, min_increment=fe.min_increment_deg, first_increment=0.25,
+                                  limit_increment=LIMIT_INCREMENT_DEG)
         t0 = time.perf_counter()
         rows = []
 

@@ -46,12 +46,14 @@ def compare(params: ShoulderParameters, fe: FEParameters, angles, from_deg: floa
 
 
 def refinement(params: ShoulderParameters, elements=(2.0, 1.0, 0.5, 0.25), angles=None) -> dict:
-    """Max relative F_MD and F_GH differences against the cable element length, and the
-    observed order (slope of the log-log fit)."""
+    """Max relative F_MD and F_GH differences of the truss-chain cables (the paper's
+    discretisation) against their element length, and the observed order (slope of the
+    log-log fit). The default analytic cables have no element length."""
     angles = np.arange(0.0, 181.0, 2.0) if angles is None else np.asarray(angles, dtype=float)
     rows = []
     for h in elements:
-        c = compare(params, FEParameters(cable_element_mm=h), angles)
+        # a tight tolerance: the differences measured are the chains' discretisation's
+        c = compare(params, FEParameters(cable="chain", cable_element_mm=h, newton_rtol=1e-10), angles)
         rows.append((h, c["max_rel"]["F_MD_N"], c["max_rel"]["F_GH_N"], c["iterations"], c["wall_s"]))
     h, md, gh = (np.array([r[k] for r in rows]) for k in range(3))
     order = {"F_MD_N": float(np.polyfit(np.log(h), np.log(md), 1)[0]),
@@ -99,8 +101,8 @@ def run_validation(angles=None, elements=(2.0, 1.0, 0.5, 0.25)) -> StudyResult:
         table["contact_angle_deg_bs"] += list(c["bs"]["contact_angle_deg"])
         table["contact_angle_deg_alg"] += list(c["algebraic"]["contact_angle_deg"])
         worst = max(c["max_rel"].values())
-        lines.append(f"{name:20s} max rel. difference 3-180 deg: F_MD {100 * c['max_rel']['F_MD_N']:.4f} %, "
-                     f"F_GH {100 * c['max_rel']['F_GH_N']:.4f} %, any muscle {100 * worst:.4f} %, "
+        lines.append(f"{name:20s} max rel. difference 3-180 deg: F_MD {100 * c['max_rel']['F_MD_N']:.2e} %, "
+                     f"F_GH {100 * c['max_rel']['F_GH_N']:.2e} %, any muscle {100 * worst:.2e} %, "
                      f"contact angle {c['max_contact_angle_diff_deg']:.1e} deg ({c['iterations']} iterations)")
     ref = refinement(ShoulderParameters(), elements)
     for h, md, gh, _, _ in ref["rows"]:
