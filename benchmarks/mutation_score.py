@@ -28,8 +28,18 @@ AC = ["tests/test_ac.py"]
 STABILITY = ["tests/test_stability.py", "tests/test_orthoload.py"]
 THREE_D = ["tests/test_recruitment3d.py"]
 
+CABLE = ["tests/test_wrapping_cable.py", "tests/test_verification.py"]
+
 # (name, file, the line as it is, the mutant, tests)
 MUTANTS = [
+    ("wrapping cable: span curvature R instead of R^2", "fecontact/fe/wrapping_cable.py",
+     "f2 = np.where(outside, radius**2 / (np.maximum(span, MIN_SPAN * radius) * rho2), 0.0)",
+     "f2 = np.where(outside, radius / (np.maximum(span, MIN_SPAN * radius) * rho2), 0.0)", CABLE),
+    ("wrapping cable: the circle pulled the wrong way", "fecontact/fe/wrapping_cable.py",
+     'grads = {"p": g_p, "q": g_q, "c": -(g_p + g_q)}', 'grads = {"p": g_p, "q": g_q, "c": g_p + g_q}', CABLE),
+    ("wrapping cable: wraps where the chord misses the circle", "fecontact/fe/wrapping_cable.py",
+     "cuts = np.linalg.norm(p + t[:, None] * pq - c, axis=1) < self.radius",
+     "cuts = np.linalg.norm(p + t[:, None] * pq - c, axis=1) < 1.5 * self.radius", CABLE),
     ("pressure without thickness", "fecontact/shoulder2d/cartilage.py",
      "return st.u[self.contact.mult] / (self.tributary * self.thickness_mm)",
      "return st.u[self.contact.mult] / self.tributary", AC),
@@ -43,8 +53,8 @@ MUTANTS = [
     ("truss stiffness EA/L0 halved", "fecontact/fe/truss.py",
      "k = self.EA / self.rest_length", "k = 0.5 * self.EA / self.rest_length", KERNEL),
     ("geometric stiffness sign", "fecontact/fe/_blocks.py",
-     'return (tension / length)[:, None, None] * (EYE - np.einsum("mi,mj->mij", e, e))',
-     'return -(tension / length)[:, None, None] * (EYE - np.einsum("mi,mj->mij", e, e))', KERNEL),
+     'return (tension / length)[:, None, None] * (EYE - outer(e, e))',
+     'return -(tension / length)[:, None, None] * (EYE - outer(e, e))', KERNEL),
     ("contact gap sign", "fecontact/fe/contact.py", "return d / r[:, None], r, r - self.radius",
      "return d / r[:, None], r, self.radius - r", KERNEL),
     ("contact force on the centre", "fecontact/fe/contact.py",

@@ -277,29 +277,33 @@ class ShoulderFE:
         gaps = self.cartilage.contact.gaps(self.system.state(u, base))
         anchor = self.pointset.positions(u)
         u[self.humerus[:2]] += -np.asarray(f_gh) / np.linalg.norm(f_gh) * (max(gaps.min(), 0.0) + 1e-6)
-        its = 0
-        for k in RELEASE_STIFFNESS_N_PER_MM:
-            step = FEStep(base.alpha_deg, base.alpha_gh, base.alpha_st, release_anchor=anchor, release_N_per_mm=k)
-            res = newton(self.system, u, step, self._release_options())
-            its += res.nit
-            if not res.success:
-                return None, its, (f"releasing the head into contact at {seed:g} deg failed "
-                                   f"(holding spring {k:g} N/mm): {res.message}")
-            u = res.x
-        return u, its, None
+        return self._solve_in_turn(u, (
+            (FEStep(base.alpha_deg, base.alpha_gh, base.alpha_st, release_anchor=anchor, release_N_per_mm=k),
+             f"releasing the head into contact at {seed:g} deg (holding spring {k:g} N/mm)")
+            for k in RELEASE_STIFFNESS_N_PER_MM))
 
     def _stiffen(self, u, seed: float, start: float, target: float):
         """The seated state carried from bulk modulus ``start`` to ``target`` (MPa)."""
         assert self.cartilage is not None
+        layer = self.cartilage
         steps = int(np.ceil(np.log(target / start) / np.log(BULK_STEP)))
+
+        def stages():
+            for k in np.geomspace(start, target, steps + 1)[1:]:
+                layer.set_bulk_modulus(float(k))
+                yield self.step(seed), f"stiffening the seated layer to K = {k:.4g} MPa at {seed:g} deg"
+
+        return self._solve_in_turn(u, stages())
+
+    def _solve_in_turn(self, u, stages):
+        """Newton on each stage in turn from the last solution; ``stages`` yields (step, what
+        it does). Returns (state, iterations, None) or (None, iterations, why it failed)."""
         its = 0
-        for k in np.geomspace(start, target, steps + 1)[1:]:
-            self.cartilage.set_bulk_modulus(float(k))
-            res = newton(self.system, u, self.step(seed), self._release_options())
+        for step, what in stages:
+            res = newton(self.system, u, step, self._release_options())
             its += res.nit
             if not res.success:
-                return None, its, (f"stiffening the seated layer to K = {k:.4g} MPa at {seed:g} deg failed: "
-                                   f"{res.message}")
+                return None, its, f"{what} failed: {res.message}"
             u = res.x
         return u, its, None
 
