@@ -101,7 +101,7 @@ def main(out: Path, quick: bool):
             k_bulk = NeoHookean.from_poisson(1.8, nu).bulk_modulus
             fe = FEParameters(thickness_mm=thick, bulk_modulus_MPa=k_bulk)
             _, sw, t = fe_sweep(P, [30.0, 90.0], "free", fe)
-            _, sw10, t10 = fe_sweep(P.replace(hand_mass_kg=10.0), np.arange(10.0, 130.0, 20.0), "free", fe)
+            _, sw10, t10 = fe_sweep(P.replace(hand_mass_kg=10.0), np.arange(10.0, 130.0, 10.0), "free", fe)
             good10 = t10["converged"] > 0 if t10 else np.zeros(0, bool)
             sens["thickness_mm"].append(thick)
             sens["poisson"].append(nu)
@@ -134,7 +134,7 @@ def main(out: Path, quick: bool):
         ("AC contact angle vs algebraic, max difference 10-170 deg", "very close (Fig. 2)",
          f"{np.nanmax(np.abs(ac['contact_angle_deg'] - alg['contact_angle_deg'])[(angles >= 10) & (angles <= 170)]):.2f} deg", ""),
         ("BS vs algebraic, F_MD and F_GH, 3-180 deg", "0.1 %",
-         f"{100 * np.nanmax(np.abs(bs['F_GH_N'] - alg['F_GH_N'])[angles >= 3] / alg['F_GH_N'][angles >= 3]):.4f} % (F_GH)", "see fecontact validate"),
+         f"{100 * np.nanmax(np.abs(bs['F_GH_N'] - alg['F_GH_N'])[angles >= 3] / alg['F_GH_N'][angles >= 3]):.1e} % (F_GH)", "see fecontact validate"),
         ("Newton iterations, BS whole range", "50 (Abaqus)", f"{bs_sweep.nit} at {step:g} deg output", "prescribed-angle steps, see README"),
         ("superior translation 0 to 30 deg (mm)", "2.5", f"{y[30.0] - y[first]:.2f} (from {first:g} deg)",
          "no equilibrium below ~3 deg: the head hangs on nothing there"),
