@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from ..errors import InputError
 from ..stability.formulations import FORMULATIONS
-from . import options, outputs
+from . import options, outputs, uncertainty
 
-STUDIES = ("deficiency", "load", "stability", "coupling")
+STUDIES = ("deficiency", "load", "stability", "coupling", "uncertainty")
 
 
 def add(sub) -> None:
@@ -19,7 +19,11 @@ def add(sub) -> None:
                         "stability: every stability formulation of Hasan et al. 2025 on the three "
                         "Orthoload S8R raises against the in vivo force (summary table, per-frame tables, "
                         "figures). coupling: each formulation's 2D recruitment turned into angle-dependent "
-                        "muscle ratios for the articular-contact model (contact angle and translation).")
+                        "muscle ratios for the articular-contact model (contact angle and translation). "
+                        "uncertainty: Sobol, Morris or Monte Carlo over the ranges of any parameters "
+                        "(--ranges), one sample per Dask task (--workers or --scheduler), the results "
+                        "streamed into a Parquet data set in OUT/samples (--resume continues), then "
+                        "summary.json, report.md, indices.csv and figures.")
     st.add_argument("name", choices=STUDIES, help="which study")
     st.add_argument("--from", dest="start", type=float, default=10.0, metavar="DEG", help="first angle (default 10)")
     st.add_argument("--to", dest="stop", type=float, default=170.0, metavar="DEG", help="last angle (default 170)")
@@ -32,11 +36,16 @@ def add(sub) -> None:
     st.add_argument("--every", type=int, default=1, metavar="N", help="stability: every N-th frame (default 1)")
     st.add_argument("--formulations", default=",".join(FORMULATIONS), metavar="A,B",
                     help="coupling: formulations (default all)")
-    options.add_output(st)
+    uncertainty.add_arguments(st)
+    options.add_output(st, required=False)
     st.set_defaults(run=run)
 
 
 def run(args) -> int:
+    if args.name == "uncertainty":
+        return uncertainty.run(args)
+    if not args.out:
+        raise InputError("--out", "required: the output folder")
     if args.name == "stability":
         return _stability(args)
     from ..io.result_folder import ResultFolder

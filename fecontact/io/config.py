@@ -14,56 +14,18 @@ from pathlib import Path
 
 import tomli_w
 
-from ..core.muscles import MUSCLES
+from ..core.parameter_mapping import SECTIONS, apply_mapping
 from ..core.text_files import read_text_file
 from ..errors import InputError
-from ..shoulder2d.fe_parameters import FEParameters
+from ..shoulder2d.fe_parameters import FEParameters, fe_parameters_from_mapping
 from ..shoulder2d.parameters import ShoulderParameters, parameters_to_mapping
 
-SECTIONS = ("fe", "shoulder3d")
-"""Tables of a config file read by their own loaders: [fe] finite-element settings,
-[shoulder3d] the 3D model of Terrier et al. 2010 (its own scalars and [shoulder3d.muscles.NAME] tables)."""
+__all__ = ["SECTIONS", "fe_parameters_from_mapping", "parameters_from_mapping"]
 
 
 def parameters_from_mapping(data: dict, base=None, where: str = ""):
-    """Apply a mapping (as read from TOML) on top of ``base`` (default: Table A1), field by
-    field; works for any parameter dataclass with a ``muscles`` table."""
-    base = base if base is not None else ShoulderParameters()
-    if not isinstance(data, dict):
-        raise InputError(where or "config", "expected a table of parameters")
-    scalars = [f.name for f in dataclasses.fields(base) if f.name != "muscles"]
-    changes = {}
-    for key, value in data.items():
-        if key in SECTIONS and not where:
-            continue                                   # read by their own loaders
-        if key == "muscles":
-            changes["muscles"] = _muscles_from_mapping(value, base.muscles, where)
-        elif key in scalars:
-            changes[key] = value
-        else:
-            raise InputError(f"{where}{key}", f"unknown parameter; allowed: muscles, {', '.join(scalars)}")
-    return dataclasses.replace(base, **changes)
-
-
-def _muscles_from_mapping(data, base: dict, where: str = "") -> dict:
-    if not isinstance(data, dict):
-        raise InputError(f"{where}muscles", f"expected tables [muscles.NAME] with NAME in {', '.join(MUSCLES)}")
-    allowed = [f.name for f in dataclasses.fields(next(iter(base.values())))]
-    muscles = dict(base)
-    for name, fields in data.items():
-        if name not in MUSCLES:
-            raise InputError(f"{where}muscles.{name}", f"unknown muscle; allowed: {', '.join(MUSCLES)}")
-        if not isinstance(fields, dict):
-            raise InputError(f"{where}muscles.{name}", f"expected a table with keys {', '.join(allowed)}")
-        for key in fields:
-            if key not in allowed:
-                raise InputError(f"{where}muscles.{name}.{key}", f"unknown field; allowed: {', '.join(allowed)}")
-        fields = dict(fields)
-        if fields.get("wrap_radius_mm") == "none":
-            fields["wrap_radius_mm"] = None
-        muscles[name] = dataclasses.replace(base[name], **fields)
-    return muscles
-
+    """A mapping (as read from TOML) on top of ``base`` (default: the 2D model's Table A1)."""
+    return apply_mapping(data, base if base is not None else ShoulderParameters(), where)
 
 def load_3d_parameters(path):
     """The [shoulder3d] table of a config file on top of Terrier et al. 2010's Table 1."""
@@ -75,20 +37,6 @@ def load_3d_parameters(path):
     except InputError as err:
         field = err.field if err.field.startswith("shoulder3d.") else f"shoulder3d.{err.field}"
         raise InputError(f"{path}: {field}", err.problem) from None
-
-
-def fe_parameters_from_mapping(data) -> FEParameters:
-    """The ``[fe]`` table: fields of FEParameters, each validated."""
-    if not isinstance(data, dict):
-        raise InputError("fe", "expected a table [fe]")
-    allowed = [f.name for f in dataclasses.fields(FEParameters)]
-    for key in data:
-        if key not in allowed:
-            raise InputError(f"fe.{key}", f"unknown field; allowed: {', '.join(allowed)}")
-    try:
-        return FEParameters(**data)
-    except InputError as err:
-        raise InputError(f"fe.{err.field}", err.problem) from None
 
 
 def load_fe_parameters(path) -> FEParameters:

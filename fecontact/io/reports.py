@@ -79,3 +79,25 @@ def sweep_summary(model: str, table: dict) -> str:
     if (~ok).any():
         lines.append(f"{int((~ok).sum())} requested angles without a converged equilibrium (converged = 0)")
     return "\n".join(lines) + "\n"
+
+
+def uncertainty_markdown(summary: dict) -> str:
+    """The report of an uncertainty study: what was run, each output's spread and its
+    sensitivity to each input."""
+    md = [f"# Uncertainty study: {summary['model']}, {summary['method']}", "",
+          f"{summary['stored']} of {summary['runs']} runs stored ({summary['computed_now']} computed in this run, "
+          f"{summary['wall_s']:.1f} s, workers: {summary['workers']}); {summary['failed_samples']} failed "
+          "(kept in the data set with their reason).", "", "Inputs:", ""]
+    md += [f"- `{path}`: {spec}" for path, spec in summary["ranges"].items()]
+    for name, entry in summary["outputs"].items():
+        md += ["", f"## {name}", ""]
+        if "median" in entry:
+            md.append(f"median {entry['median']:.4g}, 5-95 %: {entry['p5']:.4g} to {entry['p95']:.4g} "
+                      f"({entry['finite']} of {entry['samples']} samples with a value)")
+        if not entry["indices"]:
+            md.append(f"indices {entry.get('note', 'not computed')}")
+            continue
+        keys = list(next(iter(entry["indices"].values())))
+        md += ["", "| input | " + " | ".join(keys) + " |", "| --- |" + " --- |" * len(keys)]
+        md += [f"| `{g}` | " + " | ".join(f"{v[k]:.3f}" for k in keys) + " |" for g, v in entry["indices"].items()]
+    return "\n".join(md) + "\n"

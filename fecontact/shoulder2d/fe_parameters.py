@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core import checks
+from ..errors import InputError
 from ..fe.linear_solvers import SOLVERS
 
 CABLES = ("analytic", "chain")
@@ -113,3 +114,17 @@ class FEParameters:
 
     def replace(self, **changes) -> FEParameters:
         return dataclasses.replace(self, **changes)
+
+
+def fe_parameters_from_mapping(data) -> FEParameters:
+    """The ``[fe]`` table: fields of FEParameters, each validated."""
+    if not isinstance(data, dict):
+        raise InputError("fe", "expected a table [fe]")
+    allowed = [f.name for f in dataclasses.fields(FEParameters)]
+    for key in data:
+        if key not in allowed:
+            raise InputError(f"fe.{key}", f"unknown field; allowed: {', '.join(allowed)}")
+    try:
+        return FEParameters(**data)
+    except InputError as err:
+        raise InputError(f"fe.{err.field}", err.problem) from None

@@ -1,0 +1,194 @@
+"""``fecontact study uncertainty``: sampling, execution on Dask, the Parquet data set and
+the sensitivity analysis of a model's outputs over the ranges of its inputs."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from . import options
+
+FILES = ("summary.json", "report.md", "indices.csv", "indices.png", "bands.png", "scatter.png")
+
+
+def add_arguments(st) -> None:
+    st.add_argument("--model", default="ac", help="uncertainty: ac (default), bs, algebraic, stability "
+                    "(a formulation against the in vivo force) or ishigami (the check of the indices)")
+    st.add_argument("--ranges", metavar="FILE.toml", help="uncertainty: the inputs' ranges (see --example-ranges)")
+    st.add_argument("--method", default="sobol", help="uncertainty: sobol (default), morris or mc")
+    st.add_argument("--samples", type=int, default=256, metavar="N",
+                    help="uncertainty: base samples (Sobol: a power of 2, N (inputs + 2) runs; Morris: "
+                    "trajectories; mc: runs); default 256")
+    st.add_argument("--seed", type=int, default=1, help="uncertainty: the sampling seed (default 1)")
+    st.add_argument("--workers", type=int, default=None, metavar="K",
+                    help="uncertainty: processes of the local Dask cluster (default: the machine's cores)")
+    st.add_argument("--scheduler", metavar="ADDRESS", help="uncertainty: run on an existing Dask cluster, "
+                    "e.g. tcp://host:8786")
+    st.add_argument("--resume", action="store_true", help="uncertainty: continue the study in --out, "
+                    "skipping the samples already stored")
+    st.add_argument("--example-ranges", action="store_true", help="uncertainty: print a commented ranges file")
+    st.add_argument("--formulation", default="circle", help="uncertainty, --model stability: the formulation")
+    st.add_argument("--task", default="lateral", help="uncertainty, --model stability: the Orthoload task")
+
+
+def run(args) -> int:
+    from ..studies.uncertainty.ranges import EXAMPLE
+
+    if args.example_ranges:
+        print(EXAMPLE, end="")
+        return options.EXIT_OK
+    if not args.out:
+        raise InputError("--out", "required: the study's folder")
+    study = prepare(args)
+    client = _client(args)
+    try:
+        t0 = time.perf_counter()
+        stored, failed = execute(client, study, args)
+        wall = time.perf_counter() - t0
+    finally:
+        client.close()
+    return report(study, args, stored, failed, wall)
+
+
+def prepare(args) -> dict:
+    """Everything checked before anything is written: the model, the ranges, the samples."""
+    from ..io.config import read_toml
+    from ..io.sample_store import check_resumable, start_study
+    from ..studies.sweep import sweep_angles
+    from ..studies.uncertainty import design
+    from ..studies.uncertainty.adapters import adapter
+    from ..studies.uncertainty.ranges import check_ranges, parse_ranges, problem
+
+    if args.workers is not None and not 1 <= args.workers <= 1024:
+        raise InputError("--workers", f"{args.workers} is outside the allowed range [1, 1024]")
+    angles = sweep_angles(args.start, args.stop, args.step)
+    model = adapter(args.model, angles, options.shoulder_parameters(args), options.fe_parameters(args),
+                    args.formulation, args.task)
+    base = model.base()
+    if args.ranges:
+        data, source = read_toml(args.ranges, "--ranges"), str(args.ranges)
+    elif model.default_ranges is not None:
+        data, source = model.default_ranges, "--ranges"
+    else:
+        raise InputError("--ranges", f"required for --model {args.model} (see --example-ranges)")
+    ranges = parse_ranges(data, base, source)
+    check_ranges(ranges, base, model.build, source)
+    prob = problem(ranges)
+    rows = design.samples(args.method, prob, args.samples, args.seed)
+    definition = {"model": model.name, "method": args.method, "samples": args.samples, "seed": args.seed,
+                  "ranges": data, "angles_deg": [float(a) for a in angles] if model.per_angle else [],
+                  "base_sha256": hashlib.sha256(json.dumps(base, sort_keys=True).encode()).hexdigest()}
+    if args.resume:
+        check_resumable(args.out, definition)
+    else:
+        start_study(args.out, definition, args.force)
+    return {"adapter": model, "base": base, "ranges": ranges, "problem": prob, "rows": rows,
+            "definition": definition}
+
+
+def _client(args):
+    from ..studies.uncertainty.runner import connect, local_cluster
+
+    if args.scheduler:
+        return connect(args.scheduler)
+    return local_cluster(args.workers or os.cpu_count() or 1)
+
+
+def execute(client, study: dict, args) -> tuple[int, int]:
+    """Run the samples not yet stored; returns (already stored, failed now)."""
+    from ..io.sample_store import SampleStore
+    from ..studies.uncertainty.runner import run_samples
+
+    store = SampleStore(args.out, study["problem"]["names"])
+    done = store.stored_ids()
+    todo = [i for i in range(len(study["rows"])) if i not in done]
+    token = study["definition"]["base_sha256"][:8] + hashlib.sha256(
+        json.dumps(study["definition"], sort_keys=True, default=str).encode()).hexdigest()[:8]
+    bar = _progress(len(study["rows"]), len(done))
+
+    def progress(result, failed):
+        bar.update(1)
+        bar.set_postfix(failed=failed)
+
+    try:
+        failed = run_samples(client, study["adapter"], study["base"], study["ranges"], study["rows"], todo,
+                             store.write, progress, token)
+    finally:
+        bar.close()
+    study["store"] = store
+    return len(done), failed
+
+
+def _progress(total: int, initial: int):
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, unit="sample", file=sys.stderr, disable=None,
+                desc="samples", dynamic_ncols=True)
+
+
+def report(study: dict, args, stored_before: int, failed_now: int, wall: float) -> int:
+    from ..io.files import write_json
+    from ..io.reports import uncertainty_markdown
+    from ..studies.uncertainty.analysis import analyse
+
+    frame = study["store"].read()
+    first = frame.groupby("sample_id", sort=True).first()
+    names = study["problem"]["names"]
+    x = first[names].to_numpy(dtype=float)
+    scalars = {s: first[f"sample.{s}"].to_numpy(dtype=float) if f"sample.{s}" in first else np.full(len(first), np.nan)
+               for s in study["adapter"].scalars}
+    result = analyse(args.method, study["problem"], x, scalars, first["sample_failed"].to_numpy(bool), args.seed)
+    computed = len(first) - stored_before
+    summary = {**study["definition"], "runs": len(study["rows"]), "stored": int(len(first)),
+               "computed_now": int(computed), "failed_samples": result["failed_samples"],
+               "failed_now": failed_now, "wall_s": wall,
+               "samples_per_s": computed / wall if wall > 0 and computed else None,
+               "workers": args.workers or ("scheduler " + args.scheduler if args.scheduler else os.cpu_count()),
+               "ranking": result["ranking"], "outputs": result["outputs"]}
+    out = Path(args.out)
+    write_json(out / "summary.json", summary)
+    _write_text(out / "report.md", uncertainty_markdown(summary))
+    _write_text(out / "indices.csv", _indices_csv(result))
+    _figures(out, study, args, frame, first, result)
+    print(f"{summary['stored']} of {summary['runs']} samples stored ({computed} now, {wall:.1f} s), "
+          f"{result['failed_samples']} failed; written to {args.out}")
+    for name, order in result["ranking"].items():
+        print(f"  {name}: {' > '.join(order)}")
+    return options.EXIT_OK
+
+
+def _indices_csv(result: dict) -> str:
+    lines = ["output,input,index,value"]
+    for name, entry in result["outputs"].items():
+        for group, values in entry["indices"].items():
+            lines += [f"{name},{group},{k},{v:.6g}" for k, v in values.items()]
+    return "\n".join(lines) + "\n"
+
+
+def _write_text(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def _figures(out: Path, study: dict, args, frame, first, result) -> None:
+    from ..plotting import uncertainty as fig
+
+    fig.indices_figure(out / "indices.png", args.method, result)
+    adapter = study["adapter"]
+    if adapter.per_angle:
+        column = adapter.per_angle[0]
+        fig.bands_figure(out / "bands.png", frame, column, column)
+    target = adapter.scalars[0]
+    order = result["ranking"].get(target)
+    if order:
+        variable = next(v for v in study["problem"]["names"] if v.split("#")[0] == order[0])
+        fig.scatter_figure(out / "scatter.png", first[variable].to_numpy(float),
+                           first[f"sample.{target}"].to_numpy(float), variable, target)

@@ -1,0 +1,35 @@
+"""What a finished study says: per scalar output its spread over the samples and its
+sensitivity to each input, and the failed samples."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .design import indices, main_index
+
+
+def analyse(method: str, problem: dict, x: np.ndarray, scalars: dict, failed: np.ndarray, seed: int) -> dict:
+    """``x``: sampled variables (n, k) in sample order; ``scalars``: {output: (n,) values};
+    ``failed``: (n,) bools. Returns {output: {"median", "p5", "p95", "finite", "indices",
+    "note"}} and the ranking of the inputs by the method's main index."""
+    out = {}
+    for name, y in scalars.items():
+        y = np.asarray(y, dtype=float)
+        finite = np.isfinite(y)
+        entry: dict = {"finite": int(finite.sum()), "samples": int(len(y))}
+        if finite.any():
+            entry.update(median=float(np.median(y[finite])), p5=float(np.percentile(y[finite], 5)),
+                         p95=float(np.percentile(y[finite], 95)))
+        entry["indices"] = indices(method, problem, x, y, seed)
+        if not entry["indices"]:
+            entry["note"] = (f"not computed: {len(y) - int(finite.sum())} samples have no value "
+                             "(unsolved angle or failed sample); the estimator needs every sample")
+        out[name] = entry
+    return {"outputs": out, "failed_samples": int(np.sum(failed)), "ranking": ranking(method, out)}
+
+
+def ranking(method: str, outputs: dict) -> dict:
+    """Per output, the inputs from the most to the least influential."""
+    key, _ = main_index(method)
+    return {name: sorted(e["indices"], key=lambda g: -abs(e["indices"][g][key])) for name, e in outputs.items()
+            if e["indices"]}

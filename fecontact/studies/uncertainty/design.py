@@ -1,0 +1,91 @@
+"""Sampling and sensitivity analysis, by SALib (Herman and Usher 2017; Iwanaga et al. 2022).
+
+- ``sobol``: Saltelli's extension of the Sobol' sequence (scrambled, seeded), N (G + 2)
+  samples for G inputs; first- and total-order indices with bootstrap confidence intervals
+  (Saltelli et al. 2010). A point moved within a disc is one input (a SALib group).
+- ``morris``: N trajectories of G + 1 points on 4 levels; mu*, sigma and the confidence of
+  mu* (Campolongo et al. 2007).
+- ``mc``: N plain Monte Carlo samples (seeded); Spearman rank correlations of each input
+  with each output, and their 95 % intervals by the Fisher transform.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ...errors import InputError
+
+METHODS = ("sobol", "morris", "mc")
+MAX_SAMPLES = 1 << 22
+
+
+def samples(method: str, problem: dict, n: int, seed: int) -> np.ndarray:
+    """The sampled variables, one row per sample."""
+    if method not in METHODS:
+        raise InputError("--method", f"{method!r} is not one of {', '.join(METHODS)}")
+    if not (isinstance(n, int) and 2 <= n <= MAX_SAMPLES):
+        raise InputError("--samples", f"{n!r} is outside the allowed range [2, {MAX_SAMPLES}]")
+    if method == "sobol":
+        from SALib.sample import sobol
+
+        if n & (n - 1):
+            raise InputError("--samples", f"{n} is not a power of 2, which Sobol' sampling needs (e.g. 512, 1024)")
+        return sobol.sample(problem, n, calc_second_order=False, seed=seed)
+    if method == "morris":
+        from SALib.sample import morris
+
+        return morris.sample(problem, n, num_levels=4, seed=seed)
+    rng = np.random.default_rng(seed)
+    return _from_unit(problem, rng.uniform(size=(n, problem["num_vars"])))
+
+
+def _from_unit(problem: dict, u: np.ndarray) -> np.ndarray:
+    """Unit-cube samples mapped to the problem's distributions (uniform, normal)."""
+    from scipy.stats import norm
+
+    out = np.empty_like(u)
+    for k, ((a, b), dist) in enumerate(zip(problem["bounds"], problem["dists"])):
+        out[:, k] = a + u[:, k] * (b - a) if dist == "unif" else norm.ppf(u[:, k], loc=a, scale=b)
+    return out
+
+
+def indices(method: str, problem: dict, x: np.ndarray, y: np.ndarray, seed: int) -> dict:
+    """Sensitivity of one output ``y`` (one value per sample): {input: {index: value}}.
+    Samples where y is not finite make Sobol and Morris estimates invalid; None then."""
+    if not np.all(np.isfinite(y)):
+        return {}
+    groups = list(dict.fromkeys(problem["groups"]))
+    if method == "sobol":
+        from SALib.analyze import sobol
+
+        r = sobol.analyze(problem, y, calc_second_order=False, seed=seed)
+        return {g: {"S1": float(r["S1"][k]), "S1_conf": float(r["S1_conf"][k]), "ST": float(r["ST"][k]),
+                    "ST_conf": float(r["ST_conf"][k])} for k, g in enumerate(groups)}
+    if method == "morris":
+        from SALib.analyze import morris
+
+        r = morris.analyze(problem, x, y, num_levels=4, seed=seed)
+        return {g: {"mu_star": float(r["mu_star"][k]), "mu_star_conf": float(r["mu_star_conf"][k]),
+                    "sigma": float(r["sigma"][k])} for k, g in enumerate(groups)}
+    return _rank_correlations(problem, x, y)
+
+
+def _rank_correlations(problem: dict, x: np.ndarray, y: np.ndarray) -> dict:
+    from scipy.stats import spearmanr
+
+    out = {}
+    n = len(y)
+    for k, name in enumerate(problem["names"]):
+        rho = float(spearmanr(x[:, k], y).statistic) if np.ptp(y) > 0 else 0.0
+        half = 1.96 / math.sqrt(max(n - 3, 1))
+        lo, hi = math.tanh(math.atanh(max(min(rho, 0.999999), -0.999999)) - half), \
+            math.tanh(math.atanh(max(min(rho, 0.999999), -0.999999)) + half)
+        out[name] = {"spearman": rho, "spearman_low": lo, "spearman_high": hi}
+    return out
+
+
+def main_index(method: str) -> tuple[str, str | None]:
+    """The index that ranks the inputs, and its confidence key."""
+    return {"sobol": ("ST", "ST_conf"), "morris": ("mu_star", "mu_star_conf"), "mc": ("spearman", None)}[method]

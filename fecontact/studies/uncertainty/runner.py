@@ -1,0 +1,95 @@
+"""Samples as Dask tasks: one sample is one task, its result handed to the caller as soon
+as it is done (the caller stores it; nothing waits in memory for the end).
+
+A worker that dies mid-task has its task rerun on another worker by the scheduler; since a
+result is stored under its sample id, a rerun replaces, never duplicates. On an existing
+cluster (``--scheduler``) the workers need fecontact installed, as on the client.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...errors import InputError
+from .adapters import SampleOutput
+from .ranges import apply
+
+
+@dataclass
+class SampleResult:
+    """One evaluated sample: its id and sampled variables, the model's output, whether it
+    failed (``message`` says why), the wall time and the worker that ran it."""
+
+    sample_id: int
+    values: list
+    output: SampleOutput = field(default_factory=SampleOutput)
+    failed: bool = False
+    message: str = ""
+    wall_s: float = 0.0
+    worker: str = ""
+
+
+def evaluate_sample(adapter, base: dict, ranges, sample_id: int, row) -> SampleResult:
+    """Run the model on one sample (on a worker). A sample that raises is kept as failed,
+    with the reason."""
+    t0 = time.perf_counter()
+    where = f"{socket.gethostname()}:{os.getpid()}"
+    values = [float(v) for v in row]
+    try:
+        out = adapter.evaluate(apply(base, ranges, row))
+    except Exception as err:  # noqa: BLE001 - one sample's failure is data, not the study's end
+        return SampleResult(sample_id, values, SampleOutput(converged=False), True, f"{type(err).__name__}: {err}",
+                            time.perf_counter() - t0, where)
+    return SampleResult(sample_id, values, out, not out.converged, out.message, time.perf_counter() - t0, where)
+
+
+def local_cluster(workers: int):
+    """A LocalCluster of ``workers`` single-threaded processes (BLAS single-threaded too)."""
+    import logging
+
+    from distributed import Client, LocalCluster
+
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    os.environ.setdefault("MKL_NUM_THREADS", "1")
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                           silence_logs=logging.ERROR)
+    return Client(cluster)
+
+
+def connect(address: str, timeout_s: float = 10.0):
+    """A client of the scheduler at ``address``; one line naming it if it cannot be reached."""
+    from distributed import Client
+
+    try:
+        return Client(address, timeout=f"{timeout_s}s")
+    except (OSError, TimeoutError, ValueError) as err:
+        raise InputError("--scheduler", f"cannot reach a Dask scheduler at {address!r} within "
+                         f"{timeout_s:g} s ({type(err).__name__}); start one with `dask scheduler`") from None
+
+
+def run_samples(client, adapter, base: dict, ranges, rows: np.ndarray, todo: Iterable[int],
+                on_result: Callable[[SampleResult], object], progress=None, token: str = "study") -> int:
+    """Submit the samples ``todo`` (ids into ``rows``) and pass each result to
+    ``on_result`` as it completes; ``token`` names the study's tasks on the cluster.
+    Returns the number of failed samples."""
+    from distributed import as_completed
+
+    shared = client.scatter([adapter, base, ranges], broadcast=True)
+    futures = [client.submit(evaluate_sample, *shared, int(i), rows[int(i)], key=f"{token}-sample-{int(i)}",
+                             pure=False)
+               for i in todo]
+    failed = 0
+    for future in as_completed(futures):
+        result = future.result()
+        failed += int(result.failed)
+        on_result(result)
+        future.release()
+        if progress is not None:
+            progress(result, failed)
+    return failed

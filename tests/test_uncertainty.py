@@ -1,0 +1,193 @@
+"""Uncertainty studies: Sobol indices against the Ishigami function's analytical ones, the
+ranges' validation, the same stored results on one worker and on a real Dask cluster
+(a `dask scheduler` and two `dask worker` processes), resuming a killed study without
+recomputing, and the bad inputs that must end with one line and exit 2."""
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from fecontact.cli.main import main
+from fecontact.errors import InputError
+from fecontact.io.sample_store import SampleStore
+from fecontact.studies.uncertainty import design
+from fecontact.studies.uncertainty.adapters import ISHIGAMI_INDICES, Ishigami, SampleOutput, Shoulder2D
+from fecontact.studies.uncertainty.analysis import analyse
+from fecontact.studies.uncertainty.ranges import check_ranges, parse_ranges, problem
+from fecontact.studies.uncertainty.runner import evaluate_sample
+
+ENV = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "MPLBACKEND": "Agg"}
+BS_RANGES = '"muscles.SS.ratio" = [0.3, 0.7]\n"hand_mass_kg" = [0.0, 2.0]\n'
+
+
+def test_sobol_indices_of_the_ishigami_function():
+    """SALib's convention (a = 7, b = 0.1): S1 = 0.314, 0.442, 0; ST = 0.558, 0.442, 0.244."""
+    model = Ishigami()
+    ranges = parse_ranges(model.default_ranges, model.base())
+    prob = problem(ranges)
+    x = design.samples("sobol", prob, 8192, seed=3)
+    y = np.array([evaluate_sample(model, model.base(), ranges, i, row).output.scalars["y"] for i, row in enumerate(x)])
+    got = analyse("sobol", prob, x, {"y": y}, np.zeros(len(y), bool), seed=3)["outputs"]["y"]["indices"]
+    for k, name in enumerate(("x1", "x2", "x3")):
+        assert got[name]["S1"] == pytest.approx(ISHIGAMI_INDICES["S1"][k], abs=0.03), name
+        assert got[name]["ST"] == pytest.approx(ISHIGAMI_INDICES["ST"][k], abs=0.03), name
+        assert got[name]["ST_conf"] < 0.05
+
+
+def test_ranges_are_validated_like_the_parameters():
+    model = Shoulder2D("ac", [30.0])
+    base = model.base()
+    cases = {"unknown parameter path": {"muscles.XX.ratio": [0.1, 0.2]},
+             "empty range": {"muscles.SS.ratio": [0.7, 0.3]},
+             "not supported": {"fe.thickness_mm": {"distribution": "weibull", "k": 2}},
+             "names a table": {"muscles.SS": [0, 1]},
+             "moves a point": {"fe.thickness_mm": {"offset_mm": 3}}}
+    for expected, data in cases.items():
+        with pytest.raises(InputError, match=expected):
+            parse_ranges(data, base)
+    outside = parse_ranges({"fe.thickness_mm": [-5.0, 10.0]}, base)
+    with pytest.raises(InputError, match=r"fe.thickness_mm.*invalid value.*outside the allowed range"):
+        check_ranges(outside, base, model.build)
+    disc = parse_ranges({"muscles.MD.origin_mm": {"offset_mm": 3.0}, "fe.c10_MPa": {"distribution": "normal",
+                                                                                   "mean": 1.8, "sd": 0.1}}, base)
+    check_ranges(disc, base, model.build)
+    prob = problem(disc)
+    assert prob["groups"] == ["muscles.MD.origin_mm"] * 2 + ["fe.c10_MPa"] and prob["dists"][-1] == "norm"
+
+
+def test_a_failing_sample_is_kept_with_its_reason():
+    class Broken:
+        def evaluate(self, mapping):
+            raise ZeroDivisionError("no joint force")
+
+    r = evaluate_sample(Broken(), {"x": 0.0}, [], 7, [])
+    assert r.failed and r.sample_id == 7 and "ZeroDivisionError: no joint force" in r.message
+    assert isinstance(r.output, SampleOutput) and not r.output.converged
+
+
+def _study(out, *extra, samples=8):
+    return [sys.executable, "-m", "fecontact", "study", "uncertainty", "--model", "bs", "--ranges",
+            str(out.parent / "ranges.toml"), "--samples", str(samples), "--from", "30", "--to", "150",
+            "--step", "40", "--out", str(out), *extra]
+
+
+def _frame(out):
+    f = SampleStore(out, []).read().drop(columns=["sample_wall_s", "sample_worker"])
+    return f.sort_values(["sample_id", "alpha_deg"]).reset_index(drop=True)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_one_worker_and_a_real_cluster_store_the_same_results(tmp_path):
+    (tmp_path / "ranges.toml").write_text(BS_RANGES)
+    one = tmp_path / "one"
+    subprocess.run(_study(one, "--workers", "1"), check=True, env=ENV, capture_output=True, timeout=300)
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = [subprocess.Popen(["dask", "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                              env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        time.sleep(2.0)
+        procs += [subprocess.Popen(["dask", "worker", address, "--nthreads", "1", "--no-dashboard"], env=ENV,
+                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for _ in range(2)]
+        cluster = tmp_path / "cluster"
+        run = subprocess.run(_study(cluster, "--scheduler", address), env=ENV, capture_output=True, text=True,
+                             timeout=300)
+        assert run.returncode == 0, run.stderr
+    finally:
+        for p in procs:
+            p.terminate()
+        for p in procs:
+            p.wait(timeout=30)
+    a, b = _frame(one), _frame(cluster)
+    assert len(a) == 32 * 4 and a.equals(b)                # 8 (2 + 2) samples x 4 angles
+    workers = set(SampleStore(cluster, []).read()["sample_worker"])
+    assert len(workers) == 2                               # both cluster workers ran samples
+    assert json.loads((cluster / "summary.json").read_text())["ranking"]
+
+
+def test_a_killed_study_resumes_without_recomputing(tmp_path):
+    (tmp_path / "ranges.toml").write_text(BS_RANGES)
+    out = tmp_path / "study"
+    proc = subprocess.Popen(_study(out, "--workers", "1", samples=32), env=ENV, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    store = SampleStore(out, [])
+    deadline = time.time() + 240
+    while len(store.stored_ids()) < 12 and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=30)
+    before = {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in store.dir.glob("sample-*.parquet")}
+    assert 12 <= len(before) < 128, len(before)
+    run = subprocess.run(_study(out, "--workers", "1", "--resume", samples=32), env=ENV, capture_output=True,
+                         text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    after = {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in store.dir.glob("sample-*.parquet")}
+    assert len(after) == 128 and all(after[name] == v for name, v in before.items())
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["computed_now"] == 128 - len(before) and summary["stored"] == 128
+
+
+@pytest.mark.parametrize("args, field", [
+    (["--scheduler", "tcp://127.0.0.1:9"], "--scheduler"),
+    (["--method", "latin"], "--method"),
+    (["--samples", "100"], "--samples"),
+    (["--resume"], "--resume"),
+    (["--workers", "0"], "--workers"),
+])
+def test_bad_study_inputs_end_with_one_line(tmp_path, capsys, args, field):
+    (tmp_path / "ranges.toml").write_text(BS_RANGES)
+    out = tmp_path / "out"
+    code = main(_study(out, *args)[3:])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and field in err[0], err
+    assert not (out / "samples").exists()
+
+
+@pytest.mark.parametrize("text, field", [
+    ('"muscles.XX.ratio" = [0.1, 0.2]\n', "unknown parameter path"),
+    ('"muscles.SS.ratio" = []\n', "a range is [low, high]"),
+    ('"fe.thickness_mm" = [-1, 10]\n', "invalid value"),
+    ('"fe.thickness_mm" = { distribution = "gamma" }\n', "not supported"),
+    ("not toml at all [", "--ranges"),
+])
+def test_bad_ranges_files_end_with_one_line(tmp_path, capsys, text, field):
+    (tmp_path / "ranges.toml").write_text(text)
+    out = tmp_path / "out"
+    code = main(_study(out)[3:])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and field in err[0], err
+    assert not out.exists()
+
+
+def test_resume_refuses_another_study(tmp_path, capsys):
+    (tmp_path / "ranges.toml").write_text(BS_RANGES)
+    out = tmp_path / "out"
+    assert main(_study(out, "--workers", "1", samples=4)[3:]) == 0
+    capsys.readouterr()
+    assert main(_study(out, "--workers", "1", "--resume", samples=8)[3:]) == 2
+    assert "holds another study (it differs in: samples)" in capsys.readouterr().err
+    assert len(SampleStore(out, []).stored_ids()) == 16
+
+
+def test_example_ranges_parse(capsys):
+    assert main(["study", "uncertainty", "--example-ranges"]) == 0
+    import tomllib
+
+    data = tomllib.loads(capsys.readouterr().out)
+    model = Shoulder2D("ac", [30.0])
+    ranges = parse_ranges(data, model.base())
+    check_ranges(ranges, model.base(), model.build)
+    assert {r.path for r in ranges} == {"muscles.SS.ratio", "fe.thickness_mm", "fe.head_radius_mm",
+                                        "muscles.MD.origin_mm"}
