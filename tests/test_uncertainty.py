@@ -3,6 +3,7 @@ ranges' validation, the same stored results on one worker and on a real Dask clu
 (a `dask scheduler` and two `dask worker` processes), resuming a killed study without
 recomputing, and the bad inputs that must end with one line and exit 2."""
 
+import contextlib
 import json
 import os
 import signal
@@ -90,31 +91,41 @@ def _free_port() -> int:
 
 
 def test_one_worker_and_a_real_cluster_store_the_same_results(tmp_path):
+    """The same study on one local worker and on a `dask scheduler` with two `dask worker`
+    processes, one of them killed midway: every sample stored once, the same values."""
     (tmp_path / "ranges.toml").write_text(BS_RANGES)
     one = tmp_path / "one"
-    subprocess.run(_study(one, "--workers", "1"), check=True, env=ENV, capture_output=True, timeout=300)
+    subprocess.run(_study(one, "--workers", "1", samples=32), check=True, env=ENV, capture_output=True, timeout=300)
     port = _free_port()
     address = f"tcp://127.0.0.1:{port}"
+    quiet = dict(env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     procs = [subprocess.Popen(["dask", "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
-                              env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+                              **quiet)]
     try:
         time.sleep(2.0)
-        procs += [subprocess.Popen(["dask", "worker", address, "--nthreads", "1", "--no-dashboard"], env=ENV,
-                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for _ in range(2)]
+        procs += [subprocess.Popen(["dask", "worker", address, "--nthreads", "1", "--no-dashboard"], **quiet)
+                  for _ in range(2)]
         cluster = tmp_path / "cluster"
-        run = subprocess.run(_study(cluster, "--scheduler", address), env=ENV, capture_output=True, text=True,
-                             timeout=300)
-        assert run.returncode == 0, run.stderr
+        study = subprocess.Popen(_study(cluster, "--scheduler", address, samples=32), env=ENV,
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        store = SampleStore(cluster, [])
+        deadline = time.time() + 240
+        while len(store.stored_ids()) < 20 and time.time() < deadline and study.poll() is None:
+            time.sleep(0.05)
+        assert study.poll() is None and len(store.stored_ids()) < 128      # still running
+        os.killpg(procs[1].pid, signal.SIGKILL)             # a worker dies mid-study
+        _, err = study.communicate(timeout=300)
+        assert study.returncode == 0, err
     finally:
         for p in procs:
-            p.terminate()
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(p.pid, signal.SIGTERM)
         for p in procs:
             p.wait(timeout=30)
     a, b = _frame(one), _frame(cluster)
-    assert len(a) == 32 * 4 and a.equals(b)                # 8 (2 + 2) samples x 4 angles
-    workers = set(SampleStore(cluster, []).read()["sample_worker"])
-    assert len(workers) == 2                               # both cluster workers ran samples
-    assert json.loads((cluster / "summary.json").read_text())["ranking"]
+    assert len(a) == 128 * 4 and a.equals(b)                # 32 (2 + 2) samples x 4 angles, none lost or twice
+    assert len(set(SampleStore(cluster, []).read()["sample_worker"])) >= 2     # both workers ran samples
+    assert json.loads((cluster / "summary.json").read_text())["stored"] == 128
 
 
 def test_a_killed_study_resumes_without_recomputing(tmp_path):
