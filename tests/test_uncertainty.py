@@ -202,3 +202,20 @@ def test_example_ranges_parse(capsys):
     check_ranges(ranges, model.base(), model.build)
     assert {r.path for r in ranges} == {"muscles.SS.ratio", "fe.thickness_mm", "fe.head_radius_mm",
                                         "muscles.MD.origin_mm"}
+
+
+def test_the_stability_adapter_maps_penalty_and_scale_to_the_in_vivo_error():
+    """One adapter serves a recruitment family: the circle formulation's perimeter scale
+    against the in vivo RMSE of the lateral raise (every 4th frame)."""
+    from fecontact.studies.uncertainty.adapters import adapter
+
+    model = adapter("stability", formulation="circle", task="lateral")
+    ranges = parse_ranges({"stability.scale": [0.5, 1.5], "stability.u": [1.0, 10.0]}, model.base())
+    check_ranges(ranges, model.base(), model.build)
+    out = [evaluate_sample(model, model.base(), ranges, i, row) for i, row in enumerate([[1.0, 3.0], [0.5, 3.0]])]
+    assert not any(r.failed for r in out), [r.message for r in out]
+    rmse = [r.output.scalars["rmse_BW_pct"] for r in out]
+    assert all(np.isfinite(rmse)) and 0.0 < rmse[0] < 100.0
+    assert rmse[0] != rmse[1]                              # the perimeter scale changes the solution
+    with pytest.raises(InputError, match="stability.u"):
+        check_ranges(parse_ranges({"stability.u": [-1.0, 1.0]}, model.base()), model.base(), model.build)
