@@ -2,7 +2,7 @@
 (converged, with its explicit zeros) on meshes of 0.7 to 0.0875 mm. Times one numeric
 factorisation plus solve with the symbolic analysis reused where the library allows it,
 and the relative residual. Candidates: SciPy's SuperLU (always), MKL PARDISO (pypardiso,
-a dependency on x86-64), KLU and UMFPACK (kvxopt, measured when installed:
+the optional extra pardiso), KLU and UMFPACK (kvxopt, measured when installed:
 ``pip install kvxopt``).
 
 Run: python benchmarks/bench_linear_solvers.py

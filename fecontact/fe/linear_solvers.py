@@ -7,7 +7,7 @@ Jacobians (``benchmarks/bench_linear_solvers.py``), PARDISO (Intel MKL, through 
 with its analysis reused takes 1.1 ms per solve at 1139 unknowns to SciPy's SuperLU's 2.7,
 and 14 ms to 151 at 16 810; KLU and UMFPACK (through kvxopt) were slower than PARDISO at
 every size, KLU slower than SuperLU on the finest mesh. SuperLU is used for small systems
-and where MKL is not available (it is x86-64 only): it refactors from scratch, after
+and where MKL is not installed (the optional extra ``pardiso``; x86-64 only): it refactors from scratch, after
 dropping the pattern's explicit zeros, which it would otherwise factor.
 """
 
