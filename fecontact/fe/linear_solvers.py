@@ -3,12 +3,12 @@
 The Jacobian's sparsity pattern is fixed for a system (components emit a fixed structure),
 so the symbolic analysis (ordering, elimination tree) is done once and only the numeric
 factorisation is repeated each iteration. Measured on this package's articular-contact
-Jacobians (``benchmarks/bench_linear_solvers.py``), PARDISO (Intel MKL, through pypardiso)
-with its analysis reused takes 1.1 ms per solve at 1139 unknowns to SciPy's SuperLU's 2.7,
-and 14 ms to 151 at 16 810; KLU and UMFPACK (through kvxopt) were slower than PARDISO at
-every size, KLU slower than SuperLU on the finest mesh. SuperLU is used for small systems
-and where MKL is not installed (the optional extra ``pardiso``; x86-64 only): it refactors from scratch, after
-dropping the pattern's explicit zeros, which it would otherwise factor.
+Jacobians, PARDISO (Intel MKL, through pypardiso) with its analysis reused takes 0.9 ms per
+solve at 1139 unknowns to SciPy's SuperLU's 2.7, and 15 ms to 149 at 16 129; KLU and
+UMFPACK (through kvxopt) were slower than PARDISO at every size, KLU slower than SuperLU on
+the finest mesh. SuperLU is used for small systems and where MKL is not installed (the
+optional extra ``pardiso``; x86-64 only): it refactors from scratch, after dropping the
+pattern's explicit zeros, which it would otherwise factor.
 """
 
 from __future__ import annotations
