@@ -219,3 +219,15 @@ def test_the_stability_adapter_maps_penalty_and_scale_to_the_in_vivo_error():
     assert rmse[0] != rmse[1]                              # the perimeter scale changes the solution
     with pytest.raises(InputError, match="stability.u"):
         check_ranges(parse_ranges({"stability.u": [-1.0, 1.0]}, model.base()), model.base(), model.build)
+
+
+def test_a_missing_value_drops_its_whole_saltelli_block():
+    model = Ishigami()
+    ranges = parse_ranges(model.default_ranges, model.base())
+    prob = problem(ranges)
+    x = design.samples("sobol", prob, 1024, seed=5)
+    y = np.array([model.evaluate(dict(zip(("x1", "x2", "x3"), row))).scalars["y"] for row in x])
+    y[[7, 4000]] = np.nan                                  # two runs without a value, in blocks 1 and 800
+    entry = analyse("sobol", prob, x, {"y": y}, np.zeros(len(y), bool), seed=5)["outputs"]["y"]
+    assert "on 1022 of 1024 base samples" in entry["note"]
+    assert entry["indices"]["x2"]["S1"] == pytest.approx(ISHIGAMI_INDICES["S1"][1], abs=0.08)

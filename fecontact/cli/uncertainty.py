@@ -15,8 +15,6 @@ import numpy as np
 from ..errors import InputError
 from . import options
 
-FILES = ("summary.json", "report.md", "indices.csv", "indices.png", "bands.png", "scatter.png")
-
 
 def add_arguments(st) -> None:
     st.add_argument("--model", default="ac", help="uncertainty: ac (default), bs, algebraic, stability "
@@ -146,9 +144,12 @@ def report(study: dict, args, stored_before: int, failed_now: int, wall: float) 
                for s in study["adapter"].scalars}
     result = analyse(args.method, study["problem"], x, scalars, first["sample_failed"].to_numpy(bool), args.seed)
     computed = len(first) - stored_before
+    runs_log = _log_run(Path(args.out), wall, computed, args)
     summary = {**study["definition"], "runs": len(study["rows"]), "stored": int(len(first)),
                "computed_now": int(computed), "failed_samples": result["failed_samples"],
                "failed_now": failed_now, "wall_s": wall,
+               "samples_cpu_s": float(first["sample_wall_s"].sum()), "run_log": runs_log,
+               "total_wall_s": float(sum(r["wall_s"] for r in runs_log)),
                "samples_per_s": computed / wall if wall > 0 and computed else None,
                "workers": args.workers or ("scheduler " + args.scheduler if args.scheduler else os.cpu_count()),
                "ranking": result["ranking"], "outputs": result["outputs"]}
@@ -162,6 +163,19 @@ def report(study: dict, args, stored_before: int, failed_now: int, wall: float) 
     for name, order in result["ranking"].items():
         print(f"  {name}: {' > '.join(order)}")
     return options.EXIT_OK
+
+
+def _log_run(out: Path, wall: float, computed: int, args) -> list:
+    """This run appended to the study's log of runs (a resumed study keeps its history)."""
+    path = out / "runs.json"
+    try:
+        log = json.loads(path.read_text()) if path.is_file() else []
+    except ValueError:
+        log = []
+    log.append({"finished": time.strftime("%Y-%m-%dT%H:%M:%S"), "wall_s": wall, "computed": int(computed),
+                "workers": args.workers, "scheduler": args.scheduler})
+    _write_text(path, json.dumps(log, indent=2) + "\n")
+    return log
 
 
 def _indices_csv(result: dict) -> str:

@@ -86,7 +86,8 @@ def uncertainty_markdown(summary: dict) -> str:
     sensitivity to each input."""
     md = [f"# Uncertainty study: {summary['model']}, {summary['method']}", "",
           f"{summary['stored']} of {summary['runs']} runs stored ({summary['computed_now']} computed in this run, "
-          f"{summary['wall_s']:.1f} s, workers: {summary['workers']}); {summary['failed_samples']} failed "
+          f"{summary['wall_s']:.1f} s, workers: {summary['workers']}; {summary.get('total_wall_s', 0.0):.1f} s over "
+          f"{len(summary.get('run_log', []))} run(s)); {summary['failed_samples']} failed "
           "(kept in the data set with their reason).", "", "Inputs:", ""]
     md += [f"- `{path}`: {spec}" for path, spec in summary["ranges"].items()]
     for name, entry in summary["outputs"].items():
@@ -94,8 +95,10 @@ def uncertainty_markdown(summary: dict) -> str:
         if "median" in entry:
             md.append(f"median {entry['median']:.4g}, 5-95 %: {entry['p5']:.4g} to {entry['p95']:.4g} "
                       f"({entry['finite']} of {entry['samples']} samples with a value)")
+        if "note" in entry:
+            md.append(entry["note"])
         if not entry["indices"]:
-            md.append(f"indices {entry.get('note', 'not computed')}")
+            md.append("indices not computed")
             continue
         keys = list(next(iter(entry["indices"].values())))
         md += ["", "| input | " + " | ".join(keys) + " |", "| --- |" + " --- |" * len(keys)]

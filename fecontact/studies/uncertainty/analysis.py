@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .design import indices, main_index
+from .design import block_size, complete_blocks, indices, main_index
 
 
 def analyse(method: str, problem: dict, x: np.ndarray, scalars: dict, failed: np.ndarray, seed: int) -> dict:
@@ -20,10 +20,15 @@ def analyse(method: str, problem: dict, x: np.ndarray, scalars: dict, failed: np
         if finite.any():
             entry.update(median=float(np.median(y[finite])), p5=float(np.percentile(y[finite], 5)),
                          p95=float(np.percentile(y[finite], 95)))
-        entry["indices"] = indices(method, problem, x, y, seed)
-        if not entry["indices"]:
-            entry["note"] = (f"not computed: {len(y) - int(finite.sum())} samples have no value "
-                             "(unsolved angle or failed sample); the estimator needs every sample")
+        keep = complete_blocks(method, problem, y)
+        k = block_size(method, problem)
+        entry["indices"] = indices(method, problem, x[keep], y[keep], seed) if keep.sum() >= 2 * k else {}
+        dropped = (len(y) - int(keep.sum())) // k
+        if dropped:
+            unit = {"sobol": "base samples", "morris": "trajectories", "mc": "samples"}[method]
+            entry["note"] = (f"{len(y) - int(finite.sum())} samples have no value (an unsolved angle or a "
+                             f"failed sample): indices on {int(keep.sum()) // k} of {len(y) // k} {unit}, the "
+                             f"{dropped} with a missing value dropped whole")
         out[name] = entry
     return {"outputs": out, "failed_samples": int(np.sum(failed)), "ranking": ranking(method, out)}
 

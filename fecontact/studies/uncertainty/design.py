@@ -51,11 +51,25 @@ def _from_unit(problem: dict, u: np.ndarray) -> np.ndarray:
     return out
 
 
+def block_size(method: str, problem: dict) -> int:
+    """Rows that belong together in the estimator: a Saltelli block (G + 2 rows), a Morris
+    trajectory (G + 1), or one Monte Carlo sample."""
+    g = len(dict.fromkeys(problem["groups"]))
+    return {"sobol": g + 2, "morris": g + 1, "mc": 1}[method]
+
+
+def complete_blocks(method: str, problem: dict, y: np.ndarray) -> np.ndarray:
+    """The rows of the blocks in which every sample has a finite value. Dropping a whole
+    block (a base sample and its cross samples, or a trajectory) keeps the estimator valid
+    on the remaining base samples; it may bias it where the failures cluster."""
+    k = block_size(method, problem)
+    ok = np.isfinite(y).reshape(-1, k).all(axis=1)
+    return np.repeat(ok, k)
+
+
 def indices(method: str, problem: dict, x: np.ndarray, y: np.ndarray, seed: int) -> dict:
-    """Sensitivity of one output ``y`` (one value per sample): {input: {index: value}}.
-    Samples where y is not finite make Sobol and Morris estimates invalid; None then."""
-    if not np.all(np.isfinite(y)):
-        return {}
+    """Sensitivity of one output ``y`` (one value per sample, all finite; see
+    ``complete_blocks``): {input: {index: value}}."""
     groups = list(dict.fromkeys(problem["groups"]))
     if method == "sobol":
         from SALib.analyze import sobol
