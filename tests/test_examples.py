@@ -19,7 +19,7 @@ def run(name: str, tmp_path, monkeypatch) -> dict:
 
 def test_every_example_is_tested():
     tested = {"algebraic_sweep.py", "bs_vs_algebraic.py", "handheld_load.py", "humeral_translation.py",
-              "stability_formulations.py", "capsule.py"}
+              "stability_formulations.py", "capsule.py", "sensitivity_screening.py"}
     assert {p.name for p in EXAMPLES.glob("*.py")} == tested
 
 
@@ -102,3 +102,19 @@ def test_capsule_carries_the_arm_at_rest(capsule_run):
     weight = np.array([0.0, -ShoulderParameters().arm_weight_N])
     residual = r["capsule_N"] * e / np.linalg.norm(e) + r["F_GH"] + weight
     assert np.abs(residual).max() < 1e-5
+
+
+def test_sensitivity_screening(tmp_path, monkeypatch):
+    """Each sampled run is the model run directly with those parameters; every input is
+    screened; the conformity (head radius) moves the translation most."""
+    from fecontact.shoulder2d.fe_model import ShoulderFE
+
+    v = run("sensitivity_screening.py", tmp_path, monkeypatch)
+    assert len(v["runs"]) == 24 and not any(r.failed for r in v["runs"])
+    ss, thickness, head = v["x"][0]
+    p = ShoulderParameters().with_ratios(SS=ss)
+    fe = v["model"].build(v["model"].base())[1].replace(thickness_mm=thickness, head_radius_mm=head)
+    direct = ShoulderFE(p, fe, head="free").sweep(np.array([10.0, 30.0])).table()["translation_mm"][1]
+    assert v["y"][0] == pytest.approx(direct, abs=1e-9)
+    assert set(v["ranking"]) == {"muscles.SS.ratio", "fe.thickness_mm", "fe.head_radius_mm"}
+    assert v["ranking"][0] == "fe.head_radius_mm"
