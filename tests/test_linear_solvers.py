@@ -62,3 +62,12 @@ def test_sweeps_agree_with_either_solver():
               for s in ("superlu", "pardiso")]
     for col in ("translation_mm", "F_GH_N", "max_pressure_MPa"):
         assert np.allclose(tables[0][col], tables[1][col], rtol=1e-7, atol=1e-7), col
+
+
+def test_asking_for_pardiso_without_mkl_is_a_parameter_error(monkeypatch):
+    from fecontact.errors import InputError
+
+    monkeypatch.setitem(sys.modules, "pypardiso", None)
+    with pytest.raises(InputError, match=r"linear_solver: 'pardiso' needs MKL PARDISO.*fecontact\[pardiso\]"):
+        FEParameters(linear_solver="pardiso")
+    assert FEParameters(linear_solver="auto").linear_solver == "auto"

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..core import checks
 from ..errors import InputError
-from ..fe.linear_solvers import SOLVERS
+from ..fe.linear_solvers import SOLVERS, pardiso_available
 
 CABLES = ("analytic", "chain")
 
@@ -87,6 +87,9 @@ class FEParameters:
         }
         checks.choice("cable", self.cable, CABLES)
         checks.choice("linear_solver", self.linear_solver, SOLVERS)
+        if self.linear_solver == "pardiso" and not pardiso_available():
+            raise InputError("linear_solver", "'pardiso' needs MKL PARDISO, not installed here: pip install "
+                             "'fecontact[pardiso]' (x86-64 only); allowed here: auto, superlu")
         checks.frozen_numbers(self, spec, integers=("newton_max_iter",))
         self._check_size()
         if self.articular_radius_mm <= self.head_radius_mm:
