@@ -132,7 +132,7 @@ def _progress(total: int, initial: int):
 
 
 def report(study: dict, args, stored_before: int, failed_now: int, wall: float) -> int:
-    from ..io.files import write_json
+    from ..io.files import write_json, write_text
     from ..io.reports import uncertainty_markdown
     from ..studies.uncertainty.analysis import analyse
 
@@ -155,8 +155,8 @@ def report(study: dict, args, stored_before: int, failed_now: int, wall: float) 
                "ranking": result["ranking"], "outputs": result["outputs"]}
     out = Path(args.out)
     write_json(out / "summary.json", summary)
-    _write_text(out / "report.md", uncertainty_markdown(summary))
-    _write_text(out / "indices.csv", _indices_csv(result))
+    write_text(out / "report.md", uncertainty_markdown(summary))
+    write_text(out / "indices.csv", _indices_csv(result))
     _figures(out, study, args, frame, first, result)
     print(f"{summary['stored']} of {summary['runs']} samples stored ({computed} now, {wall:.1f} s), "
           f"{result['failed_samples']} failed; written to {args.out}")
@@ -167,6 +167,8 @@ def report(study: dict, args, stored_before: int, failed_now: int, wall: float) 
 
 def _log_run(out: Path, wall: float, computed: int, args) -> list:
     """This run appended to the study's log of runs (a resumed study keeps its history)."""
+    from ..io.files import write_json
+
     path = out / "runs.json"
     try:
         log = json.loads(path.read_text()) if path.is_file() else []
@@ -174,7 +176,7 @@ def _log_run(out: Path, wall: float, computed: int, args) -> list:
         log = []
     log.append({"finished": time.strftime("%Y-%m-%dT%H:%M:%S"), "wall_s": wall, "computed": int(computed),
                 "workers": args.workers, "scheduler": args.scheduler})
-    _write_text(path, json.dumps(log, indent=2) + "\n")
+    write_json(path, log)
     return log
 
 
@@ -184,12 +186,6 @@ def _indices_csv(result: dict) -> str:
         for group, values in entry["indices"].items():
             lines += [f"{name},{group},{k},{v:.6g}" for k, v in values.items()]
     return "\n".join(lines) + "\n"
-
-
-def _write_text(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
 
 
 def _figures(out: Path, study: dict, args, frame, first, result) -> None:

@@ -11,7 +11,9 @@ from pathlib import Path
 import numpy as np
 
 
-def _atomic_write_text(path: Path, text: str) -> None:
+def write_text(path, text: str) -> None:
+    """Text written to a temporary name beside ``path`` and moved into place."""
+    path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(text)
     os.replace(tmp, path)
@@ -37,7 +39,7 @@ def write_table(path, table: dict, columns) -> None:
     cols = [np.atleast_1d(np.asarray(table[c])) for c in columns]
     lines = [",".join(columns)]
     lines += [",".join(_format(c[i]) for c in cols) for i in range(len(cols[0]))]
-    _atomic_write_text(Path(path), "\n".join(lines) + "\n")
+    write_text(path, "\n".join(lines) + "\n")
 
 
 def read_table(path) -> dict[str, np.ndarray]:
@@ -64,4 +66,4 @@ def _jsonable(obj):
 
 
 def write_json(path, obj) -> None:
-    _atomic_write_text(Path(path), json.dumps(_jsonable(obj), indent=2) + "\n")
+    write_text(path, json.dumps(_jsonable(obj), indent=2) + "\n")

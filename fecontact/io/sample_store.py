@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from .files import write_json
 
 STUDY_FILE = "study.json"
 SAMPLES_DIR = "samples"
@@ -103,9 +104,7 @@ def start_study(out_dir, definition: dict, force: bool) -> None:
                              "--force replaces it")
         _remove_study(root)
     root.mkdir(parents=True, exist_ok=True)
-    tmp = root / f".{STUDY_FILE}.tmp"
-    tmp.write_text(json.dumps(definition, indent=2, sort_keys=True))
-    os.replace(tmp, root / STUDY_FILE)
+    write_json(root / STUDY_FILE, definition)
 
 
 def _remove_study(root: Path) -> None:

@@ -106,6 +106,12 @@ class AnalyticCable:
         return [self.cable, self.contact]
 
 
+def _sense_from_start(name: str, muscle) -> int:
+    """The wrap sense followed from where a cable starts: the MD from its origin, the SS
+    from its insertion (against the muscle's origin-to-insertion sense)."""
+    return muscle.wrap_sense if name == "MD" else -muscle.wrap_sense
+
+
 def _chain_nodes(model: ShoulderFE, name: str, start, end, overhang: float) -> np.ndarray:
     """Chain nodes from ``start`` over the muscle's circle, ``overhang`` past the tangent
     point on the ``end`` side; checks that the chain never reaches its far end over the
@@ -113,7 +119,7 @@ def _chain_nodes(model: ShoulderFE, name: str, start, end, overhang: float) -> n
     at the start)."""
     muscle = model.params.muscles[name]
     radius = muscle.wrap_radius_mm
-    sense = muscle.wrap_sense if name == "MD" else -muscle.wrap_sense
+    sense = _sense_from_start(name, muscle)
     if radius is None:
         raise InputError(f"muscles.{name}.wrap_radius_mm", "the finite-element model needs the "
                          f"{name} wrap circle (a positive radius)")
@@ -148,7 +154,7 @@ def _analytic(model: ShoulderFE, name: str, start: int, end: int, nodes, block: 
     """One wrapping element from ``start`` to ``end`` over the muscle's circle, stress-free
     along the chain's initial path ``nodes``, and the contact of ``contact_pts``."""
     muscle = model.params.muscles[name]
-    sense = muscle.wrap_sense if name == "MD" else -muscle.wrap_sense
+    sense = _sense_from_start(name, muscle)
     radius = muscle.wrap_radius_mm
     assert radius is not None                           # checked by _chain_nodes
     rest = path_length(nodes[0], nodes[-1], radius, sense)

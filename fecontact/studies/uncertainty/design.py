@@ -93,10 +93,9 @@ def _rank_correlations(problem: dict, x: np.ndarray, y: np.ndarray) -> dict:
     n = len(y)
     for k, name in enumerate(problem["names"]):
         rho = float(spearmanr(x[:, k], y).statistic) if np.ptp(y) > 0 else 0.0
+        z = math.atanh(max(min(rho, 0.999999), -0.999999))        # Fisher's transform
         half = 1.96 / math.sqrt(max(n - 3, 1))
-        lo, hi = math.tanh(math.atanh(max(min(rho, 0.999999), -0.999999)) - half), \
-            math.tanh(math.atanh(max(min(rho, 0.999999), -0.999999)) + half)
-        out[name] = {"spearman": rho, "spearman_low": lo, "spearman_high": hi}
+        out[name] = {"spearman": rho, "spearman_low": math.tanh(z - half), "spearman_high": math.tanh(z + half)}
     return out
 
 
