@@ -53,8 +53,8 @@ class NewtonResult(Result):
     increments: list = field(default_factory=list)
 
 
-def _newton_result(x, success: bool, message: str, nit: int, residuals=(), increments=()) -> NewtonResult:
-    return NewtonResult(success=success, message=message, nit=nit, x=x, residuals=list(residuals),
+def _newton_result(x, success: bool, message: str, nit: int, residuals=(), increments=(), fun=None) -> NewtonResult:
+    return NewtonResult(success=success, message=message, nit=nit, x=x, fun=fun, residuals=list(residuals),
                         increments=list(increments))
 
 
@@ -125,9 +125,7 @@ def newton(system, u0, step, options: NewtonOptions | None = None,
             return _newton_result(u, False, f"diverging: residual {norm:.3g} N after {it} iterations, "
                                 f"above the initial {hist[0]:.3g} N", it, hist, incs)
         if norm <= opt.atol and (opt.utol is None or scale * big <= opt.utol):
-            done = _newton_result(u, True, "converged", it, hist, incs)
-            done.fun = r
-            return done
+            return _newton_result(u, True, "converged", it, hist, incs, fun=r)
     return _newton_result(u, False, f"no convergence in {opt.max_iter} iterations "
                         f"(residual {norm:.3g} N)", opt.max_iter, hist, incs)
 
