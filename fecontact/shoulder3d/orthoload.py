@@ -33,6 +33,7 @@ from importlib import resources
 
 import numpy as np
 
+from ..core.signals import lowpass
 from ..errors import InputError
 from .movements import Motion, from_angles, read_angles
 from .parameters import Shoulder3DParameters
@@ -84,15 +85,6 @@ def read_forces(path) -> tuple[np.ndarray, np.ndarray]:
     return data[keep, 0], data[keep, 1:4]
 
 
-def lowpass(t, x, cutoff_hz: float = LOWPASS_HZ):
-    """4th-order zero-phase Butterworth low-pass of the columns of x sampled at times t."""
-    from scipy.signal import butter, filtfilt  # 0.7 s to import: only where filtering
-
-    fs = 1.0 / np.median(np.diff(t))
-    b, a = butter(4, cutoff_hz / (fs / 2))
-    return filtfilt(b, a, x, axis=0)
-
-
 def task_motion(task: str, every: int = 1) -> Motion:
     """The task's motion (every ``every``-th frame, after filtering and differentiation)."""
     stem, duration = _task(task)
@@ -103,8 +95,8 @@ def task_motion(task: str, every: int = 1) -> Motion:
     # elevations from the starting posture (arm by the side: the model's reference); theta < 0 elevates
     gh = -(a[:, 1] - a[0, 1])
     st = -(a[:, 3] - a[0, 3])
-    q = lowpass(t, np.column_stack([a[:, 0], gh + st, a[:, 2]]))
-    m = from_angles(f"orthoload-{task}", t, q, scapula=lowpass(t, st))
+    q = lowpass(t, np.column_stack([a[:, 0], gh + st, a[:, 2]]), LOWPASS_HZ)
+    m = from_angles(f"orthoload-{task}", t, q, scapula=lowpass(t, st, LOWPASS_HZ))
     k = slice(None, None, int(every))
     return Motion(m.name, m.t[k], m.q[k], m.qdot[k], m.qddot[k], scapula=None if m.scapula is None else m.scapula[k])
 
