@@ -82,7 +82,7 @@ def nonlinear_problem(prob: FrameProblem, s: Stability, branch: Branch):
         return g
 
     A_eq = np.hstack([prob.W, np.eye(prob.k)[:, :nres]])
-    fsum = float(prob.fmax.sum())
+    fsum = prob.fscale
     # sizes: equilibrium in N m, compression in N, the formulation's constraints in N or N^2
     cons = [{"type": "eq", "fun": lambda x: A_eq @ x - prob.Q, "jac": lambda x: A_eq},
             {"type": "ineq", "fun": lambda x: np.atleast_1d(L.cv(x)[0] - eps),
@@ -109,9 +109,9 @@ def solve_nonlinear(prob: FrameProblem, s: Stability, starts) -> tuple[np.ndarra
     """Best SLSQP solution over the given starting points (feasible ones only)."""
     _, nres = cost(prob, s)
     S = np.concatenate([prob.fmax, np.ones(nres)])
-    lo = np.concatenate([np.zeros(prob.m), np.full(nres, -np.inf)])
-    hi = np.concatenate([np.ones(prob.m), np.full(nres, np.inf)])
-    bounds = [(0.0, 1.0)] * prob.m + [(None, None)] * nres
+    lo = np.concatenate([prob.lo / prob.fmax, np.full(nres, -np.inf)])
+    hi = np.concatenate([prob.hi / prob.fmax, np.full(nres, np.inf)])
+    bounds = [(None if not np.isfinite(a) else a, None if not np.isfinite(b) else b) for a, b in zip(lo, hi)]
     best, best_val, msg, iters = None, np.inf, "no start converged", 0
     for branch in formulation(s).branches(s):
         fun, jac, cons, sizes = nonlinear_problem(prob, s, branch)

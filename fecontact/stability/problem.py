@@ -2,8 +2,9 @@
 formulation: the cost, cone programs (Clarabel), the one-dimensional penalty search, and
 the constraints and penalties of the nonlinear path (SLSQP).
 
-Unknowns x = (F, m): the muscle forces F (0 <= F <= Fmax) and, optionally, one reserve
-moment m per coordinate (N m, free). Equilibrium W F + m = Q. Cost: sum (F / Fmax)^2 (the
+Unknowns x = (F, m): the muscle forces F (0 <= F <= Fmax by default, or the bounds a model
+gives) and, optionally, one reserve moment m per coordinate (N m, free). Equilibrium
+W F + m = Q. Cost: sum (F / Fmax)^2 (the
 squared activations of Hasan et al. 2025; the same minimiser as the sum (F / PCSA)^2 of
 Terrier et al. 2010, Fmax being proportional to PCSA) + v |m|^2, plus the formulation's
 penalty. The force on the glenoid is affine in F: compression c = c0 + Cc F, shear
@@ -26,7 +27,12 @@ from .formulations import Stability, curve_tan2, direction_angle_deg, polynomial
 @dataclass
 class FrameProblem:
     """One frame: W (k, m), Q (k,), Fmax (m,), compression c0 + Cc F, shear v0 + V F
-    (V: (d, m), d = 2 in 3D, 1 in 2D)."""
+    (V: (d, m), d = 2 in 3D, 1 in 2D).
+
+    ``fmax`` scales each unknown in the cost sum (F / Fmax)^2 and is its upper bound unless
+    ``upper`` is given; ``lower`` defaults to 0. Either may hold infinities (a free
+    unknown). ``force_scale`` (N): the size of the joint force, which scales the nonlinear
+    path's constraints (default: the sum of ``fmax``)."""
 
     W: np.ndarray
     Q: np.ndarray
@@ -35,6 +41,21 @@ class FrameProblem:
     Cc: np.ndarray
     v0: np.ndarray
     V: np.ndarray
+    lower: np.ndarray | None = None
+    upper: np.ndarray | None = None
+    force_scale: float | None = None
+
+    @property
+    def lo(self) -> np.ndarray:
+        return np.zeros(self.m) if self.lower is None else np.asarray(self.lower, float)
+
+    @property
+    def hi(self) -> np.ndarray:
+        return self.fmax if self.upper is None else np.asarray(self.upper, float)
+
+    @property
+    def fscale(self) -> float:
+        return float(self.fmax.sum()) if self.force_scale is None else float(self.force_scale)
 
     @classmethod
     def from_reaction(cls, W, Q, fmax, r0, D, glenoid):
@@ -96,7 +117,7 @@ def soc_rows(prob: FrameProblem, scale_v) -> ConeRows:
 
 
 def cone_program(prob: FrameProblem, s: Stability, rows: ConeRows | None = None):
-    """min 1/2 x^T P x subject to equilibrium, 0 <= F <= Fmax and the formulation's ``rows``.
+    """min 1/2 x^T P x subject to equilibrium, the bounds on F and the formulation's ``rows``.
     Returns (x or None, status, interior-point iterations)."""
     rows = rows or ConeRows()
     P, nres = cost(prob, s)
@@ -109,9 +130,11 @@ def cone_program(prob: FrameProblem, s: Stability, rows: ConeRows | None = None)
     A = [np.hstack([prob.W, np.eye(prob.k)[:, :nres]])] + [pad(M) for M in rows.zero_A]
     b = [prob.Q] + list(rows.zero_b)
     cones = [clarabel.ZeroConeT(sum(np.atleast_2d(M).shape[0] for M in A))]
-    bounds = [pad(-np.eye(prob.m)), pad(np.eye(prob.m))] + [pad(M) for M in rows.nonneg_A]
+    lo, hi = np.isfinite(prob.lo), np.isfinite(prob.hi)
+    eye = np.eye(prob.m)
+    bounds = [pad(-eye[lo]), pad(eye[hi])] + [pad(M) for M in rows.nonneg_A]
     A += bounds
-    b += [np.zeros(prob.m), prob.fmax] + list(rows.nonneg_b)
+    b += [-prob.lo[lo], prob.hi[hi]] + list(rows.nonneg_b)
     cones.append(clarabel.NonnegativeConeT(sum(M.shape[0] for M in bounds)))
     if rows.soc_A:
         soc = [pad(M) for M in rows.soc_A]
