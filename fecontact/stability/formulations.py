@@ -19,6 +19,9 @@ Curve penalty: the cavity is a sphere of radius R (R = (h^2/4 + s^2) / (2 s) = 1
 height h = 40 mm and depth s = 2 mm) whose centre lies on the glenoid axis, R - d_hg beyond
 the head centre (d_hg: head centre to cavity centre); alpha is the angle of the force to
 the cavity normal where its line of action meets the cavity (Hasan et al. 2025 Eqs. 16-17).
+A radius and a centre distance can also be given directly (``cavity_radius_mm``,
+``cavity_centre_mm``: glenoid centre to the centre of curvature): the published solver's
+code uses 100 mm and 90 mm.
 """
 
 from __future__ import annotations
@@ -55,6 +58,8 @@ class Stability:
     glenoid_height_mm: float = 40.0
     glenoid_depth_mm: float = 2.0
     reserve_weight: float | None = 10.0
+    cavity_radius_mm: float | None = None
+    cavity_centre_mm: float | None = None
 
     def __post_init__(self):
         checks.choice("--stability", self.name, FORMULATIONS)
@@ -62,15 +67,25 @@ class Stability:
         checks.frozen_numbers(self, {"u": dict(low=0.0), "scale": pos, "circle_limit": pos, "ellipse_si": pos,
                                      "ellipse_ap": pos, "glenoid_distance_mm": pos, "glenoid_height_mm": pos,
                                      "glenoid_depth_mm": pos})
-        if self.reserve_weight is not None:
-            checks.frozen_numbers(self, {"reserve_weight": pos})
-        if self.curve_radius_mm <= self.glenoid_distance_mm:
-            raise InputError("glenoid_depth_mm", f"the cavity radius {self.curve_radius_mm:.3g} mm must exceed "
-                             f"the head-to-glenoid distance {self.glenoid_distance_mm:g} mm (use a shallower depth)")
+        for name in ("reserve_weight", "cavity_radius_mm", "cavity_centre_mm"):
+            if getattr(self, name) is not None:
+                checks.frozen_numbers(self, {name: pos})
+        if self.curve_centre_mm <= self.glenoid_distance_mm:
+            raise InputError("glenoid_depth_mm", f"the cavity's centre distance {self.curve_centre_mm:.3g} mm must "
+                             f"exceed the head-to-glenoid distance {self.glenoid_distance_mm:g} mm (use a shallower "
+                             "depth)")
 
     @property
     def curve_radius_mm(self) -> float:
+        """R: given, or from the glenoid's height and depth."""
+        if self.cavity_radius_mm is not None:
+            return self.cavity_radius_mm
         return (self.glenoid_height_mm**2 / 4 + self.glenoid_depth_mm**2) / (2 * self.glenoid_depth_mm)
+
+    @property
+    def curve_centre_mm(self) -> float:
+        """Glenoid centre to the centre of curvature: given, or R (a sphere through the centre)."""
+        return self.curve_radius_mm if self.cavity_centre_mm is None else self.cavity_centre_mm
 
     def replace(self, **changes) -> Stability:
         return dataclasses.replace(self, **changes)
@@ -95,7 +110,7 @@ def curve_tan2(r, s: Stability):
     """tan^2(alpha) of Eq. 17 as a function of r = tan(theta), and its derivative over r
     divided by r (finite at r = 0), for the spherical cavity of ``s``."""
     R, d_hg = s.curve_radius_mm, s.glenoid_distance_mm
-    d = R - d_hg                                   # head centre to cavity centre of curvature
+    d = s.curve_centre_mm - d_hg                   # head centre to cavity centre of curvature
     th = np.arctan(np.asarray(r, dtype=float))
     c, sn = np.cos(th), np.sin(th)
     root = np.sqrt(d * d * c * c - d * d + R * R)
@@ -107,8 +122,8 @@ def curve_tan2(r, s: Stability):
     t = np.tan(alpha)
     dt2_dth = 2.0 * t / np.cos(alpha) ** 2 * dalpha
     dth_dr = 1.0 / (1.0 + np.asarray(r) ** 2)
-    # near r = 0, alpha ~ k theta with k = 1 - d_hg / R, so d(tan^2)/dr / r -> 2 k^2
-    k = 1.0 - d_hg / R
+    # near r = 0, alpha ~ k theta with k = d / R, so d(tan^2)/dr / r -> 2 k^2
+    k = d / R
     with np.errstate(invalid="ignore", divide="ignore"):
         g = np.where(np.abs(r) > 1e-8, dt2_dth * dth_dr / np.where(np.abs(r) > 1e-8, r, 1.0), 2 * k * k)
     return t * t, g
