@@ -1,0 +1,42 @@
+"""The glenoid frame of Hasan et al. 2025 (Appendix I) from three model markers: the
+glenoid centre GC, the humeral head centre HC and a point on the glenoid edge GE.
+
+x = -(GC - HC) / |GC - HC| (the outward normal of the cavity), y = the edge direction
+(GE - GC) made orthogonal to x, z = x cross y. On the thoracoscapular model y points
+posterior and z inferior, so the shear axes are superior = -z and anterior = -y, as the
+published figures and the polynomial's angle (0 superior, 90 anterior) have them."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _unit(v):
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def glenoid_axes(markers) -> np.ndarray:
+    """(..., 3, 3): rows superior, anterior, outward normal (ground components) from the
+    markers (..., 3, 3) in the order glenoid centre, head centre, glenoid edge."""
+    m = np.asarray(markers, dtype=float)
+    gc, hc, ge = m[..., 0, :], m[..., 1, :], m[..., 2, :]
+    x = -_unit(gc - hc)
+    e = _unit(ge - gc)
+    y = _unit(e - np.einsum("...i,...i->...", e, x)[..., None] * x)
+    z = np.cross(x, y)
+    return np.stack([-z, -y, x], axis=-2)
+
+
+def head_to_glenoid_m(markers) -> np.ndarray:
+    """|GC - HC| (m), the head-centre-to-glenoid distance of each frame."""
+    m = np.asarray(markers, dtype=float)
+    return np.linalg.norm(m[..., 0, :] - m[..., 1, :], axis=-1)
+
+
+def in_glenoid_frame(force_on_scapula, axes) -> np.ndarray:
+    """(..., 3): (compression, superior, anterior) of the force on the scapula (compression
+    > 0 pushes the head into the cavity)."""
+    f = np.asarray(force_on_scapula, dtype=float)
+    comp = -np.einsum("...i,...i->...", f, axes[..., 2, :])
+    return np.stack([comp, np.einsum("...i,...i->...", f, axes[..., 0, :]),
+                     np.einsum("...i,...i->...", f, axes[..., 1, :])], axis=-1)

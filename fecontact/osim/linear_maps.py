@@ -1,0 +1,220 @@
+"""The linear maps of a motion on an OpenSim model: what recruitment needs of OpenSim.
+
+At a fixed state (coordinates, speeds) the coordinate accelerations and the glenohumeral
+reaction are affine in the unknowns x = (muscle activations a, reserve controls c), with
+muscle forces a AF + PF (rigid tendon, no activation dynamics; AF = f_L f_V F_max cos(phi),
+PF = f_P F_max cos(phi)), as Hasan et al. 2025 and Belli et al. 2023 solve each frame:
+
+    qddot = A x + b,    F_GH = G x + g
+
+(F_GH: the force on the scapula at the glenohumeral joint, expressed in ground; OpenSim's
+``calcReactionOnParentExpressedInGround``). These depend on the motion only, not on the
+stability formulation: they are computed once per motion (``build_maps``) and cached.
+
+Two routes give the same maps (to 1e-13, tested):
+- ``overrides``: the muscles' actuation overridden with each unit force in turn, one
+  ``realizeAcceleration`` per unknown (the published route). An override change drops the
+  state to the instance stage, so every call recomputes the wrapping paths.
+- ``unit-paths`` (default, 2.5x faster): the muscles overridden once per frame at their
+  passive force, and one path actuator (tension = control) beside each muscle, along the
+  same path, carries AF: only the controls change between calls.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from ..errors import InputError
+from .model import GH_JOINT, GLENOID_MARKERS, ModelLayout, check_columns, layout, load_model, opensim_package
+from .motion import coordinate_state, read_motion
+
+METHODS = ("unit-paths", "overrides")
+MAPS_VERSION = 1
+"""Bumped whenever what the maps hold or how they are computed changes (cache keys)."""
+
+
+@dataclass
+class MotionMaps:
+    """The per-frame maps of one motion (n frames, nc coordinates, nm muscles, nx = nm +
+    reserves unknowns); SI units. ``markers``: (n, 3, 3) ground positions of the glenoid
+    centre, the humeral head centre and the glenoid edge."""
+
+    model: str
+    motion: str
+    t: np.ndarray
+    q: np.ndarray
+    qdot: np.ndarray
+    qddot: np.ndarray
+    acceleration: np.ndarray
+    acceleration0: np.ndarray
+    reaction: np.ndarray
+    reaction0: np.ndarray
+    markers: np.ndarray
+    active: np.ndarray
+    passive: np.ndarray
+    coordinates: tuple[str, ...]
+    coordinate_joints: tuple[str, ...]
+    muscles: tuple[str, ...]
+    reserves: tuple[str, ...]
+    reserve_coordinates: tuple[str, ...]
+    build_s: float = 0.0
+
+    @property
+    def frames(self) -> int:
+        return len(self.t)
+
+    @property
+    def n_muscles(self) -> int:
+        return len(self.muscles)
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        return {f.name: np.asarray(getattr(self, f.name)) for f in fields(self)}
+
+    @classmethod
+    def from_arrays(cls, arrays) -> MotionMaps:
+        out: dict = {}
+        for f in fields(cls):
+            v = np.asarray(arrays[f.name])
+            out[f.name] = (tuple(str(s) for s in v) if f.type.startswith("tuple") else
+                           str(v) if f.type == "str" else float(v) if f.type == "float" else v)
+        return cls(**out)
+
+    def subset(self, frames) -> MotionMaps:
+        """The maps of some frames (tests, quick looks)."""
+        k = np.asarray(frames)
+        per_frame = {f.name for f in fields(self) if isinstance(getattr(self, f.name), np.ndarray)}
+        return MotionMaps(**{f.name: getattr(self, f.name)[k] if f.name in per_frame else getattr(self, f.name)
+                             for f in fields(self)})
+
+
+class _Realizer:
+    """A configured model and state that turns unit unknowns into accelerations and
+    reactions."""
+
+    def __init__(self, model, lay: ModelLayout, method: str):
+        osim = self.osim = opensim_package()
+        self.lay, self.method = lay, method
+        muscles = model.getMuscles()
+        for i in range(muscles.getSize()):
+            muscles.get(i).set_ignore_tendon_compliance(True)
+            muscles.get(i).set_ignore_activation_dynamics(True)
+        if method == "unit-paths":
+            for i in range(muscles.getSize()):
+                unit = osim.PathActuator()
+                unit.setName(f"{muscles.get(i).getName()}__unit_tension")
+                unit.set_path(muscles.get(i).getGeometryPath())
+                unit.setOptimalForce(1.0)
+                unit.setMinControl(-np.inf)
+                unit.setMaxControl(np.inf)
+                model.addForce(unit)
+            model.finalizeConnections()
+        self.model, self.state = model, model.initSystem()
+        acts = model.getActuators()
+        self.muscles = [model.getMuscles().get(i) for i in range(len(lay.muscles))]
+        for m in self.muscles:
+            m.overrideActuation(self.state, True)
+        self.reserves = [osim.ScalarActuator.safeDownCast(acts.get(n)) for n in lay.reserves]
+        self.units = [osim.ScalarActuator.safeDownCast(acts.get(f"{n}__unit_tension")) for n in lay.muscles] \
+            if method == "unit-paths" else []
+        cs = model.getCoordinateSet()
+        self.coords = [cs.get(n) for n in lay.coordinates]
+        self.joint = model.getJointSet().get(GH_JOINT)
+        self.markers = [model.getMarkerSet().get(n) for n in GLENOID_MARKERS]
+        model.realizeVelocity(self.state)
+        self.controls = osim.Vector(model.getControls(self.state))
+
+    def set_state(self, t: float, q, qdot) -> None:
+        s = self.state
+        s.setTime(float(t))
+        for c, v, w in zip(self.coords, q, qdot):
+            c.setValue(s, float(v), False)        # as recorded: no assembly, as the published solver
+            c.setSpeedValue(s, float(w))
+        self.model.realizeVelocity(s)
+
+    def multipliers(self):
+        s = self.state
+        fmax = np.array([m.getMaxIsometricForce() for m in self.muscles])
+        cos = np.array([m.getCosPennationAngle(s) for m in self.muscles])
+        af = np.array([m.getActiveForceLengthMultiplier(s) * m.getForceVelocityMultiplier(s) for m in self.muscles])
+        pf = np.array([m.getPassiveForceMultiplier(s) for m in self.muscles])
+        return af * fmax * cos, pf * fmax * cos
+
+    def marker_positions(self) -> np.ndarray:
+        return np.array([m.getLocationInGround(self.state).to_numpy() for m in self.markers])
+
+    def response(self):
+        s = self.state
+        self.model.realizeVelocity(s)
+        self.model.setControls(s, self.controls)
+        self.model.realizeAcceleration(s)
+        acc = np.array([c.getAccelerationValue(s) for c in self.coords])
+        return acc, self.joint.calcReactionOnParentExpressedInGround(s).get(1).to_numpy().copy()
+
+    def _control(self, actuator, value: float) -> None:
+        actuator.setControls(self.osim.Vector(1, float(value)), self.controls)
+
+    def _muscle_forces(self, forces) -> None:
+        for m, f in zip(self.muscles, forces):
+            m.setOverrideActuation(self.state, float(f))
+
+    def _unit(self, k: int, value: float, pf) -> None:
+        """Unknown k at ``value`` (a muscle's tension AF or a reserve's control 1), or back at 0."""
+        nm = len(self.muscles)
+        if k >= nm:
+            self._control(self.reserves[k - nm], value)
+        elif self.units:
+            self._control(self.units[k], value)
+        else:
+            self.muscles[k].setOverrideActuation(self.state, float(pf[k] + value))
+
+    def columns(self, af, pf):
+        """(A, b, G, g) at the current state."""
+        nm, nr = len(self.muscles), len(self.reserves)
+        self._muscle_forces(pf)
+        for a in self.reserves + self.units:
+            self._control(a, 0.0)
+        b, g = self.response()
+        A, G = np.zeros((len(b), nm + nr)), np.zeros((3, nm + nr))
+        for k in range(nm + nr):
+            self._unit(k, af[k] if k < nm else 1.0, pf)
+            acc, r = self.response()
+            A[:, k], G[:, k] = acc - b, r - g
+            self._unit(k, 0.0, pf)
+        return A, b, G, g
+
+
+def build_maps(model_path, motion_path, method: str = "unit-paths", frames=None, on_frame=None) -> MotionMaps:
+    """The maps of a motion on a model (every frame, or the indices ``frames``).
+    ``on_frame(k, n)`` is called after each frame (progress)."""
+    if method not in METHODS:
+        raise InputError("method", f"{method!r} is not one of {', '.join(METHODS)}")
+    t0 = time.perf_counter()
+    model = load_model(model_path)
+    lay = layout(model)
+    motion = read_motion(motion_path)
+    cols = check_columns(motion.columns, lay)
+    st = coordinate_state(type(motion)(motion.name, motion.t, lay.coordinates, motion.values[:, cols],
+                                       motion.in_degrees), lay.rotational)
+    ks = np.arange(len(st.t)) if frames is None else np.asarray(frames, int)
+    rz = _Realizer(model, lay, method)
+    n, nc, nm, nx = len(ks), len(lay.coordinates), len(lay.muscles), len(lay.muscles) + len(lay.reserves)
+    out = {"acceleration": np.zeros((n, nc, nx)), "acceleration0": np.zeros((n, nc)),
+           "reaction": np.zeros((n, 3, nx)), "reaction0": np.zeros((n, 3)), "markers": np.zeros((n, 3, 3)),
+           "active": np.zeros((n, nm)), "passive": np.zeros((n, nm))}
+    for i, k in enumerate(ks):
+        rz.set_state(st.t[k], st.q[k], st.qdot[k])
+        af, pf = rz.multipliers()
+        out["markers"][i] = rz.marker_positions()
+        A, b, G, g = rz.columns(af, pf)
+        for name, value in zip(("acceleration", "acceleration0", "reaction", "reaction0", "active", "passive"),
+                               (A, b, G, g, af, pf)):
+            out[name][i] = value
+        if on_frame:
+            on_frame(i + 1, n)
+    return MotionMaps(str(model.getName()), motion.name, st.t[ks], st.q[ks], st.qdot[ks], st.qddot[ks], **out,
+                      coordinates=lay.coordinates, coordinate_joints=lay.coordinate_joints, muscles=lay.muscles,
+                      reserves=lay.reserves, reserve_coordinates=lay.reserve_coordinates,
+                      build_s=time.perf_counter() - t0)

@@ -1,0 +1,102 @@
+"""OpenSim motion files (``.mot``: a header ending in ``endheader``, then a row of column
+names starting with ``time``, then one row per frame) and the coordinate state they give:
+values filtered as Hasan et al. 2025 did (4th-order zero-phase Butterworth at 3 Hz, MATLAB
+``filtfilt`` padding), then speeds and accelerations by central differences (MATLAB
+``gradient``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..core.signals import lowpass, matlab_padlen
+from ..errors import InputError
+
+CUTOFF_HZ = 3.0
+FILTER_ORDER = 4
+MIN_FRAMES = matlab_padlen(FILTER_ORDER) + 1
+"""The filter's odd extension needs more frames than its padding."""
+
+
+@dataclass(frozen=True)
+class MotionFile:
+    """The columns of a motion file as written (rotations in degrees if ``in_degrees``)."""
+
+    name: str
+    t: np.ndarray
+    columns: tuple[str, ...]
+    values: np.ndarray
+    in_degrees: bool
+
+
+@dataclass(frozen=True)
+class CoordinateState:
+    """Coordinates (rad, m), their speeds and accelerations, one row per frame."""
+
+    t: np.ndarray
+    q: np.ndarray
+    qdot: np.ndarray
+    qddot: np.ndarray
+
+
+def _header(lines: list[str], field: str, path: Path) -> int:
+    for k, line in enumerate(lines):
+        if line.strip().lower() == "endheader":
+            return k
+    raise InputError(field, f"{path}: no 'endheader' line: not an OpenSim motion file")
+
+
+def _rows(lines: list[str], field: str, path: Path, width: int) -> np.ndarray:
+    rows = []
+    for n, line in enumerate(lines, start=1):
+        if not line.strip():
+            continue
+        cells = line.split()
+        try:
+            row = [float(v) for v in cells]
+        except ValueError:
+            raise InputError(field, f"{path}: data row {n} has a cell that is not a number") from None
+        if len(row) != width:
+            raise InputError(field, f"{path}: data row {n} has {len(row)} cells, the header names {width}")
+        rows.append(row)
+    data = np.array(rows, dtype=float).reshape(-1, width)
+    bad = np.argwhere(~np.isfinite(data))
+    if bad.size:
+        raise InputError(field, f"{path}: data row {bad[0][0] + 1} has a NaN or infinite cell (a gap in the motion)")
+    return data
+
+
+def read_motion(path, field: str = "--motion") -> MotionFile:
+    """Read and check a motion file: at least ``MIN_FRAMES`` frames, numbers only, time
+    strictly increasing at a constant step."""
+    path = Path(path)
+    try:
+        lines = path.read_text(errors="replace").splitlines()
+    except OSError as err:
+        raise InputError(field, f"{path}: cannot be read ({err.strerror or err})") from None
+    k = _header(lines, field, path)
+    if k + 1 >= len(lines) or not lines[k + 1].split() or lines[k + 1].split()[0].lower() != "time":
+        raise InputError(field, f"{path}: the line after 'endheader' must name the columns, starting with 'time'")
+    names = tuple(lines[k + 1].split())
+    data = _rows(lines[k + 2:], field, path, len(names))
+    if len(data) < MIN_FRAMES:
+        raise InputError(field, f"{path}: {len(data)} frames; at least {MIN_FRAMES} are needed to filter and "
+                         "differentiate the motion")
+    dt = np.diff(data[:, 0])
+    if np.any(dt <= 0) or np.ptp(dt) > 1e-6 * max(float(np.median(dt)), 1e-12):
+        raise InputError(field, f"{path}: time must increase at a constant step")
+    header = " ".join(lines[:k]).lower().replace(" ", "")
+    return MotionFile(path.stem, data[:, 0], names[1:], data[:, 1:], "indegrees=no" not in header)
+
+
+def coordinate_state(motion: MotionFile, rotational, cutoff_hz: float = CUTOFF_HZ) -> CoordinateState:
+    """The filtered coordinates in SI units (``rotational``: which columns are angles), and
+    their first and second central differences."""
+    q = lowpass(motion.t, motion.values, cutoff_hz, FILTER_ORDER, matlab_padlen(FILTER_ORDER))
+    if motion.in_degrees:
+        q = np.where(np.asarray(rotational, bool)[None, :], np.radians(q), q)
+    dt = float(np.median(np.diff(motion.t)))
+    qdot = np.gradient(q, dt, axis=0)
+    return CoordinateState(motion.t, q, qdot, np.gradient(qdot, dt, axis=0))
