@@ -1,0 +1,76 @@
+"""The cache of a motion's OpenSim maps (``osim.linear_maps``): one ``.npz`` per model and
+motion, named by the SHA-256 of both files' bytes, the route and the maps' version, so that
+an edited file is never served stale. The folder is ``--cache DIR``, else
+``$FECONTACT_CACHE``, else ``$XDG_CACHE_HOME/fecontact`` or ``~/.cache/fecontact``; it holds
+nothing else, and deleting it (or one file) only costs the rebuild."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError, OutputError
+from ..osim.linear_maps import MAPS_VERSION, MotionMaps
+
+SUBFOLDER = "opensim-maps"
+
+
+def default_cache_dir() -> Path:
+    if os.environ.get("FECONTACT_CACHE"):
+        return Path(os.environ["FECONTACT_CACHE"])
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "fecontact"
+
+
+def _digest(path: Path, field: str) -> str:
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError as err:
+        raise InputError(field, f"{path}: cannot be read ({err.strerror or err})") from None
+
+
+def cache_file(cache_dir, model_path, motion_path, method: str) -> Path:
+    """Where the maps of this model, motion and route live (or will)."""
+    key = hashlib.sha256(f"{_digest(Path(model_path), '--osim')}:{_digest(Path(motion_path), '--motion')}:"
+                         f"{method}:v{MAPS_VERSION}".encode()).hexdigest()[:24]
+    return Path(cache_dir) / SUBFOLDER / f"{Path(motion_path).stem}-{key}.npz"
+
+
+def _save(path: Path, maps: MotionMaps) -> None:
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
+        arrays: dict = maps.to_arrays()
+        np.savez(tmp, **arrays)
+        os.replace(tmp, path)
+    except OSError as err:
+        raise OutputError(path.parent, f"the maps cannot be cached ({err.strerror or err}); use --cache DIR") from None
+
+
+def _load(path: Path) -> MotionMaps | None:
+    try:
+        with np.load(path) as data:
+            return MotionMaps.from_arrays(data)
+    except (OSError, KeyError, ValueError):         # truncated or from another version: rebuilt
+        return None
+
+
+def cached_maps(model_path, motion_path, build: Callable[[], MotionMaps], cache_dir=None, method: str = "unit-paths",
+                rebuild: bool = False) -> tuple[MotionMaps, Path, float | None]:
+    """The maps from the cache, or built (and cached). Returns (maps, file, seconds the
+    build took, or None if they came from the cache)."""
+    path = cache_file(cache_dir or default_cache_dir(), model_path, motion_path, method)
+    if not rebuild and path.is_file():
+        maps = _load(path)
+        if maps is not None:
+            return maps, path, None
+    t0 = time.perf_counter()
+    maps = build()
+    built = time.perf_counter() - t0
+    _save(path, maps)
+    return maps, path, built
