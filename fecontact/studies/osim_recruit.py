@@ -1,0 +1,108 @@
+"""Recruitment with a stability formulation of Hasan et al. 2025 over a motion on an OpenSim
+model, from the motion's maps: frame by frame, each warm-started from and bounded by the
+previous one (the problem of each frame: ``fecontact.osim.recruitment``)."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..errors import InputError
+from ..osim.glenoid import glenoid_axes, head_to_glenoid_m, in_glenoid_frame
+from ..osim.linear_maps import MotionMaps
+from ..osim.recruitment import activation_bounds, reachable_equality, reserve_weights
+from ..result import StudyResult
+from ..stability.formulations import Stability
+from ..stability.frame import FrameProblem, solve_frame
+
+
+def frame_problem(maps: MotionMaps, k: int, scales, lower, upper):
+    """Frame k as a ``FrameProblem`` whose unknowns are all of x (activations, reserve
+    controls): ``scales`` make the cost sum (x / scales)^2; (problem, rank)."""
+    W, Q, r = reachable_equality(maps.acceleration[k], maps.acceleration0[k], maps.qddot[k])
+    G, g = maps.reaction[k], maps.reaction0[k]
+    nm = maps.n_muscles
+    prob = FrameProblem.from_reaction(W, Q, scales, -g, G.T, glenoid_axes(maps.markers[k]))
+    prob.lower = np.concatenate([lower, np.full(len(scales) - nm, -np.inf)])
+    prob.upper = np.concatenate([upper, np.full(len(scales) - nm, np.inf)])
+    prob.force_scale = float(np.abs(G[:, :nm]).sum())
+    return prob, r
+
+
+def frame_stability(s: Stability, markers) -> Stability:
+    """The formulation with this frame's head-to-glenoid distance (the curve penalty's)."""
+    return s.replace(glenoid_distance_mm=1e3 * float(head_to_glenoid_m(markers)), reserve_weight=None)
+
+
+def _solve_motion(maps: MotionMaps, s: Stability, scales, path: str):
+    """Frame by frame, each warm-started from and bounded by the previous one."""
+    nm = maps.n_muscles
+    dt = float(np.median(np.diff(maps.t))) if maps.frames > 1 else 0.0
+    lower, upper = np.zeros(nm), np.ones(nm)
+    frames, ranks, previous = [], [], None
+    for k in range(maps.frames):
+        prob, r = frame_problem(maps, k, scales, lower, upper)
+        fr = solve_frame(prob, frame_stability(s, maps.markers[k]), previous=previous, path=path)
+        frames.append(fr)
+        ranks.append(r)
+        if fr.success:
+            previous = fr.x
+            lower, upper = activation_bounds(fr.x[:nm] / scales[:nm], dt)
+        else:                                      # no solution to chain from: the full range
+            previous, lower, upper = None, np.zeros(nm), np.ones(nm)
+    return frames, np.array(ranks)
+
+
+def recruit(maps: MotionMaps, stability: Stability, body_weight_N: float, reserve_rule: str = "joint",
+            path: str = "auto") -> StudyResult:
+    """Recruitment over the motion of ``maps``. ``stability.reserve_weight``: the weight of
+    the reserves of the glenohumeral and scapulothoracic coordinates (others 1; see
+    ``reserve_weights``). ``table()``: the columns of ``recruit_columns``."""
+    if stability.reserve_weight is None:
+        raise InputError("--reserve-weight", "an OpenSim model needs its reserves (the closed chain cannot follow "
+                         "the measured accelerations without them): give a weight > 0")
+    if not (np.isfinite(body_weight_N) and body_weight_N > 0):
+        raise InputError("--body-weight", f"{body_weight_N:g} N not allowed: a body weight > 0 N")
+    t0 = time.perf_counter()
+    w = reserve_weights(maps, stability.reserve_weight, reserve_rule)
+    scales = np.concatenate([np.ones(maps.n_muscles), 1.0 / np.sqrt(w)])
+    frames, ranks = _solve_motion(maps, stability, scales, path)
+    table = recruit_columns(maps, frames, body_weight_N)
+    table["rank"] = ranks.astype(float)
+    failed = [(float(maps.t[k]), f.message) for k, f in enumerate(frames) if not f.success]
+    wall = time.perf_counter() - t0
+    meta = {"model": maps.model, "motion": maps.motion, "stability": stability.name, "u": stability.u,
+            "scale": stability.scale, "reserve_weight": stability.reserve_weight, "reserve_rule": reserve_rule,
+            "reserve_weights": dict(zip(maps.reserves, w.tolist())), "path": path, "frames": maps.frames,
+            "body_weight_N": body_weight_N, "failed_frames": failed, "wall_s": wall,
+            "rank": sorted({int(r) for r in ranks})}
+    return StudyResult(not failed, "every frame solved" if not failed else f"{len(failed)} frames without a solution",
+                       sum(f.nit for f in frames), {"solve": wall}, stability.name, table, {"frames": frames}, meta)
+
+
+def recruit_columns(maps: MotionMaps, frames, body_weight_N: float) -> dict[str, np.ndarray]:
+    """One row per frame: time, the force on the scapula in ground (N) and its magnitude
+    (N, BW), in the glenoid frame (compression, superior, anterior; N), r_sc, its direction
+    on the glenoid plane (superior, anterior over compression), activations, reserve
+    controls, the residual of the acceleration match and the solve time."""
+    x = np.array([f.x for f in frames])
+    force = np.einsum("nij,nj->ni", maps.reaction, np.nan_to_num(x)) + maps.reaction0
+    force[~np.array([f.success for f in frames])] = np.nan
+    gl = in_glenoid_frame(force, glenoid_axes(maps.markers))
+    acc = np.einsum("nij,nj->ni", maps.acceleration, np.nan_to_num(x)) + maps.acceleration0 - maps.qddot
+    mag = np.linalg.norm(force, axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        r_sc = np.where(gl[:, 0] > 0, np.hypot(gl[:, 1], gl[:, 2]) / gl[:, 0], np.inf)
+        out = {"time_s": maps.t, "F_GH_x_N": force[:, 0], "F_GH_y_N": force[:, 1], "F_GH_z_N": force[:, 2],
+               "F_GH_N": mag, "F_GH_BW": mag / body_weight_N, "F_GH_compression_N": gl[:, 0],
+               "F_GH_superior_N": gl[:, 1], "F_GH_anterior_N": gl[:, 2], "r_sc": np.where(np.isnan(mag), np.nan, r_sc),
+               "direction_si": gl[:, 1] / gl[:, 0], "direction_ap": gl[:, 2] / gl[:, 0]}
+    nm = maps.n_muscles
+    out.update({f"a_{m}": x[:, i] for i, m in enumerate(maps.muscles)})
+    out.update({f"reserve_{c}": x[:, nm + j] for j, c in enumerate(maps.reserve_coordinates)})
+    out["acc_residual"] = np.where(np.isnan(mag), np.nan, np.linalg.norm(acc, axis=1))
+    out["success"] = np.array([float(f.success) for f in frames])
+    out["objective"] = np.array([f.objective for f in frames])
+    out["solve_ms"] = np.array([1e3 * f.solve_s for f in frames])
+    return out

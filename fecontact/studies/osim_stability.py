@@ -1,0 +1,137 @@
+"""The stability formulations on an OpenSim model (the thoracoscapular model of Hasan et al.
+2025): every formulation and the paper's sensitivity variants on the three Orthoload S8R
+raises, against the in vivo force (magnitude RMSE, extreme errors and peak in %BW, direction
+on the glenoid plane; Hasan et al. 2025 Fig. 3 and 4) and, frame by frame, against the
+paper's published solutions (force magnitude and direction, and which of the two solutions
+is feasible and cheaper)."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..osim.glenoid import glenoid_axes, in_glenoid_frame
+from ..osim.linear_maps import MotionMaps
+from ..osim.recruitment import reserve_weights
+from ..osim.tasks import CURVE_GEOMETRY, PUBLISHED_RMSE_BW_PCT, RESERVE_RULE, PublishedSolution, variant_key
+from ..result import StudyResult
+from ..shoulder3d.orthoload import BODY_WEIGHT_N, measured
+from ..stability.formulations import FORMULATIONS, Stability, perimeter_limit
+from ..stability.registry import formulation
+from .osim_recruit import frame_stability, recruit
+from .stability_study import label_of, variants
+
+OSIM_COLUMNS = ["task", "formulation", "u", "scale", "frames", "solved", "rmse_BW_pct", "published_rmse_BW_pct",
+                "max_over_BW_pct", "max_under_BW_pct", "peak_BW_pct", "measured_peak_BW_pct", "direction_error_deg",
+                "mean_si", "mean_ap", "measured_mean_si", "measured_mean_ap", "agree_median_pct", "agree_max_pct",
+                "agree_direction_max_deg", "objective_ratio_median", "published_infeasible_frames", "task_s"]
+
+
+def thoracoscapular_stability(st: Stability) -> Stability:
+    """A formulation as the published thoracoscapular solutions were computed (their
+    cavity sphere for the curve penalty)."""
+    return st.replace(**CURVE_GEOMETRY) if st.name == "curve" else st
+
+
+def solve_path(st: Stability) -> str:
+    """Planar and conditional penalties by warm-started SQP: on the thoracoscapular raises it
+    reaches the global scan's objective in every frame (to 4e-8) at a tenth of its time."""
+    return "nonlinear" if st.name in ("planar", "conditional") else "auto"
+
+
+def in_vivo(table, meas, body_weight_N: float) -> dict:
+    """Agreement with the measured force: magnitude errors in %BW, direction on the glenoid
+    plane (RMS angle between the predicted and measured forces in the glenoid frame)."""
+    ok = table["success"] > 0
+    err = (100 * (table["F_GH_N"] - meas.magnitude) / body_weight_N)[ok]
+    pred = np.column_stack([table["direction_si"], table["direction_ap"], np.ones(len(ok))])[ok]
+    ref = np.column_stack([meas.direction, np.ones(len(ok))])[ok]
+    cos = np.sum(pred * ref, 1) / np.linalg.norm(pred, axis=1) / np.linalg.norm(ref, axis=1)
+    return {"frames": len(ok), "solved": int(ok.sum()),
+            "rmse_BW_pct": float(np.sqrt(np.mean(err**2))) if err.size else np.nan,
+            "max_over_BW_pct": float(err.max()) if err.size else np.nan,
+            "max_under_BW_pct": float(err.min()) if err.size else np.nan,
+            "peak_BW_pct": float(np.nanmax(100 * table["F_GH_BW"])),
+            "measured_peak_BW_pct": float(100 * meas.magnitude.max() / body_weight_N),
+            "direction_error_deg": float(np.degrees(np.sqrt(np.mean(np.arccos(np.clip(cos, -1, 1)) ** 2)))),
+            "mean_si": float(np.mean(pred[:, 0])), "mean_ap": float(np.mean(pred[:, 1])),
+            "measured_mean_si": float(np.mean(ref[:, 0])), "measured_mean_ap": float(np.mean(ref[:, 1]))}
+
+
+def objective_of(maps: MotionMaps, st: Stability, weights, x) -> np.ndarray:
+    """The formulation's objective of unknowns x (n, nx) frame by frame: sum a^2 + sum w c^2
+    + its penalty at the r_sc of the force x gives."""
+    force = np.einsum("nij,nj->ni", maps.reaction, x) + maps.reaction0
+    gl = in_glenoid_frame(force, glenoid_axes(maps.markers))
+    r = np.hypot(gl[:, 1], gl[:, 2]) / gl[:, 0]
+    pen = [formulation(st).penalty_of(frame_stability(st, maps.markers[k]), float(r[k])) for k in range(len(r))]
+    return np.sum(weights * x**2, axis=1) + np.array(pen)
+
+
+def published_infeasible(maps: MotionMaps, st: Stability, x) -> int:
+    """Frames where the published solution leaves the formulation's perimeter (by more than
+    1 %) or, for Point, the glenoid axis (by more than 0.01 deg)."""
+    force = np.einsum("nij,nj->ni", maps.reaction, x) + maps.reaction0
+    gl = in_glenoid_frame(force, glenoid_axes(maps.markers))
+    r = np.hypot(gl[:, 1], gl[:, 2]) / gl[:, 0]
+    if st.name == "point":
+        return int(np.sum(np.degrees(np.arctan(r)) > 0.01))
+    per = formulation(st).perimeter
+    if per is None or st.name == "conditional":
+        return 0
+    return int(np.sum(r > 1.01 * perimeter_limit(per, gl[:, 1:], st)))
+
+
+def agreement(table, maps: MotionMaps, st: Stability, pub: PublishedSolution | None) -> dict:
+    """Frame-by-frame agreement with a published solution (NaN where there is none)."""
+    keys = ("agree_median_pct", "agree_max_pct", "agree_direction_max_deg", "objective_ratio_median",
+            "published_infeasible_frames")
+    if pub is None or len(pub.t) != maps.frames:
+        return dict.fromkeys(keys, np.nan)
+    f = np.column_stack([table["F_GH_x_N"], table["F_GH_y_N"], table["F_GH_z_N"]])
+    mag, ref = np.linalg.norm(f, axis=1), np.linalg.norm(pub.force, axis=1)
+    diff = 100 * np.abs(mag - ref) / ref
+    ang = np.degrees(np.arccos(np.clip(np.sum(f * pub.force, 1) / (mag * ref), -1, 1)))
+    w = np.concatenate([np.ones(maps.n_muscles), reserve_weights(maps, st.reserve_weight or 10.0, RESERVE_RULE)])
+    x_pub = np.column_stack([pub.activations, pub.reserves])
+    ratio = table["objective"] / objective_of(maps, st, w, x_pub)
+    return dict(zip(keys, (float(np.nanmedian(diff)), float(np.nanmax(diff)), float(np.nanmax(ang)),
+                           float(np.nanmedian(ratio)), published_infeasible(maps, st, x_pub))))
+
+
+def run_osim_study(maps_of, published_of, tasks, sensitivity: bool = True, formulations=FORMULATIONS,
+                   on_run=None) -> StudyResult:
+    """The study. ``maps_of(task)``: the task's maps; ``published_of(key, task)``: its
+    published solution or None. ``table()``: one row per task and variant
+    (``OSIM_COLUMNS``); ``parts``: ``rows``, ``tables`` ({task: {label: per-frame table}})
+    and ``measured``."""
+    t_start = time.perf_counter()
+    rows: list[dict] = []
+    tables: dict[str, dict] = {}
+    meas_all: dict = {}
+    for task in tasks:
+        maps = maps_of(task)
+        meas_all[task], tables[task] = measured(task, maps.t), {}
+        for base in variants(sensitivity, formulations):
+            st = thoracoscapular_stability(base)
+            t0 = time.perf_counter()
+            table = recruit(maps, st, BODY_WEIGHT_N, RESERVE_RULE, path=solve_path(st)).table()
+            label = label_of(base)
+            tables[task][label] = table
+            row = {"task": task, "formulation": st.name, "u": st.u, "scale": st.scale}
+            row.update(in_vivo(table, meas_all[task], BODY_WEIGHT_N))
+            row["published_rmse_BW_pct"] = (PUBLISHED_RMSE_BW_PCT[task].get(st.name, np.nan)
+                                            if label == st.name else np.nan)
+            row.update(agreement(table, maps, st, published_of(variant_key(st.name, st.u, st.scale), task)))
+            row["task_s"] = time.perf_counter() - t0
+            rows.append(row)
+            if on_run:
+                on_run(task, label, row)
+    solved = all(r["solved"] == r["frames"] for r in rows)
+    meta = {"tasks": list(tasks), "body_weight_N": BODY_WEIGHT_N, "sensitivity": sensitivity,
+            "reserve_rule": RESERVE_RULE, "curve_geometry": CURVE_GEOMETRY}
+    return StudyResult(solved, "every frame solved" if solved else "some frames unsolved", 0,
+                       {"solve": time.perf_counter() - t_start}, "stability-thoracoscapular",
+                       {c: np.array([r[c] for r in rows]) for c in OSIM_COLUMNS},
+                       {"rows": rows, "tables": tables, "measured": meas_all}, meta)
