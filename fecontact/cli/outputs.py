@@ -124,6 +124,46 @@ def save_stability_study(out: Path, res: StudyResult) -> None:
                                             wall_s=res.timings["solve"] + time.perf_counter() - t0))
 
 
+def osim_stability_files() -> tuple[str, ...]:
+    """The files of the thoracoscapular stability study."""
+    from ..osim.tasks import TASKS
+
+    return (("stability_summary.csv", "stability_summary.md", "stability.json", "figure3.png", "sensitivity.png")
+            + tuple(f"direction_{t}.png" for t in TASKS) + tuple(f"frames_{t}.csv" for t in TASKS))
+
+
+def save_osim_stability_study(out: Path, res: StudyResult, distance_mm: float) -> None:
+    """Summary table and report, per-frame tables, Fig. 3 and the direction figures of the
+    thoracoscapular stability study."""
+    from ..io.reports import osim_stability_markdown
+    from ..plotting.stability import plot_directions, plot_figure3, plot_sensitivity
+    from ..studies.osim_stability import OSIM_COLUMNS
+
+    t0 = time.perf_counter()
+    rows, tables, meas_all = res.parts["rows"], res.parts["tables"], res.parts["measured"]
+    tasks, bw = res.meta["tasks"], res.meta["body_weight_N"]
+    write_table(out / "stability_summary.csv", res.columns, OSIM_COLUMNS)
+    for task in tasks:
+        meas = meas_all[task]
+        frames = {"time_s": meas.t, "measured_BW_pct": 100 * meas.magnitude / bw,
+                  "measured_si": meas.direction[:, 0], "measured_ap": meas.direction[:, 1]}
+        for label, t in tables[task].items():
+            key = _frame_key(label)
+            frames[f"{key}_BW_pct"] = 100 * t["F_GH_BW"]
+            frames[f"{key}_si"], frames[f"{key}_ap"] = t["direction_si"], t["direction_ap"]
+        write_table(out / f"frames_{task}.csv", frames, list(frames))
+        plot_directions(tables[task], meas, out / f"direction_{task}.png",
+                        f"thoracoscapular model, {task} raise: GH force direction on the glenoid plane", distance_mm)
+    plot_figure3(tables, meas_all, rows, out / "figure3.png", bw,
+                 "thoracoscapular model: GH force against in vivo (Hasan et al. 2025 Fig. 3)")
+    if res.meta["sensitivity"]:
+        plot_sensitivity(tables[tasks[0]], meas_all[tasks[0]], out / "sensitivity.png",
+                         f"sensitivity, {tasks[0]} raise", bw, distance_mm)
+    (out / "stability_summary.md").write_text(osim_stability_markdown(rows))
+    write_json(out / "stability.json", dict(res.meta, version=__version__,
+                                            wall_s=res.timings["solve"] + time.perf_counter() - t0))
+
+
 def best_rows(rows, tasks) -> dict:
     """The formulation with the lowest magnitude RMSE, per task."""
     return {t: min((r for r in rows if r["task"] == t), key=lambda r: r["rmse_BW_pct"]) for t in tasks}

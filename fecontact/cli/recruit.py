@@ -9,7 +9,7 @@ import numpy as np
 from .._version import __version__
 from ..errors import InputError
 from ..stability.formulations import FORMULATIONS, Stability
-from . import options
+from . import options, recruit_osim
 from .recruit3d import is_motion_file, movement
 
 FILES = ("recruit.csv", "recruit.json", "recruit.png")
@@ -21,8 +21,12 @@ def add(sub) -> None:
                         description="Static optimisation, min sum (F/Fmax)^2 (+ penalty) under equilibrium, "
                         "0 <= F <= Fmax and the chosen stability formulation. 2D: the algebraic model's "
                         "geometry over an abduction sweep; 3D: Terrier et al. 2010's model over a movement, a "
-                        "motion file or an Orthoload task. Writes OUT/recruit.csv, recruit.json, recruit.png.")
-    rc.add_argument("--model", default="3d", choices=["2d", "3d"], help="2d or 3d (default 3d)")
+                        "motion file or an Orthoload task; thoracoscapular: the OpenSim model of Hasan et al. 2025 "
+                        "on an Orthoload task, or any OpenSim model and motion (--osim, --motion), min sum a^2 + "
+                        "w c^2 with the measured accelerations matched. Writes OUT/recruit.csv, recruit.json and "
+                        "figures.")
+    rc.add_argument("--model", default="3d", choices=["2d", "3d", "thoracoscapular"],
+                    help="2d, 3d (default) or thoracoscapular (an OpenSim model; needs the extra opensim)")
     rc.add_argument("--stability", default="none", metavar="NAME", help=", ".join(FORMULATIONS))
     rc.add_argument("--u", type=float, default=3.0, help="penalty weight (default 3)")
     rc.add_argument("--scale", type=float, default=1.0, help="perimeter scale (default 1)")
@@ -32,8 +36,8 @@ def add(sub) -> None:
                     help="solution path (default auto: convex where the formulation has one)")
     rc.add_argument("--movement", default=None, metavar="NAME|FILE", help="3d: slow, rotation, fast, invivo, or a file")
     rc.add_argument("--motion", default=None, metavar="FILE.mot", help="3d: an OpenSim .mot (or CSV) motion")
-    rc.add_argument("--task", default=None, metavar="NAME", help="3d: Orthoload task lateral, anterior or posterior "
-                    "(its kinematics, 2.4 kg dumbbell, 830 N subject)")
+    rc.add_argument("--task", default=None, metavar="NAME", help="3d, thoracoscapular: Orthoload task lateral, "
+                    "anterior or posterior (its kinematics, 2.4 kg dumbbell, 830 N subject)")
     options.add_hand_mass(rc)
     options.add_columns(rc)
     rc.add_argument("--step", type=float, default=None, metavar="S|DEG", help="3d: time step of the paper's "
@@ -41,6 +45,7 @@ def add(sub) -> None:
     rc.add_argument("--from", dest="start", type=float, default=0.0, metavar="DEG", help="2d: first angle")
     rc.add_argument("--to", dest="stop", type=float, default=180.0, metavar="DEG", help="2d: last angle")
     rc.add_argument("--config", metavar="FILE.toml", help="2d: parameters; 3d: its [shoulder3d] table")
+    recruit_osim.add_arguments(rc)
     options.add_output(rc)
     rc.set_defaults(run=run)
 
@@ -104,6 +109,11 @@ def run(args) -> int:
     from ..stability.registry import REGISTRY
 
     st = stability(args)
+    if args.model == "thoracoscapular":
+        return recruit_osim.run(args, st)
+    for flag in ("--osim", "--body-weight", "--reserve-rule", "--cache"):
+        if getattr(args, flag[2:].replace("-", "_")) is not None:
+            raise InputError(flag, "only for --model thoracoscapular")
     if args.path == "convex" and not REGISTRY[st.name].has_convex(two_d=args.model == "2d"):
         raise InputError("--path", f"{st.name} has no convex path in {args.model.upper()}; use auto or nonlinear")
     solve, (x_key, x_label, peak_key) = _recruit_2d(args, st) if args.model == "2d" else _recruit_3d(args, st)

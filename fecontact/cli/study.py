@@ -33,6 +33,8 @@ def add(sub) -> None:
     st.add_argument("--tasks", default="lateral,anterior,posterior", metavar="T1,T2",
                     help="stability: Orthoload tasks (default all three)")
     st.add_argument("--no-sensitivity", action="store_true", help="stability: skip the u and scale runs")
+    st.add_argument("--cache", default=None, metavar="DIR", help="stability, thoracoscapular: folder of the cached "
+                    "OpenSim maps (default $FECONTACT_CACHE or ~/.cache/fecontact)")
     st.add_argument("--every", type=int, default=1, metavar="N", help="stability: every N-th frame (default 1)")
     st.add_argument("--formulations", default=",".join(FORMULATIONS), metavar="A,B",
                     help="coupling: formulations (default all)")
@@ -86,6 +88,10 @@ def _coupling(args, angles, params, fe) -> int:
 
 
 def _stability(args) -> int:
+    if args.model not in (None, "3d", "thoracoscapular"):
+        raise InputError("--model", f"{args.model!r}: the stability study runs on 3d (default) or thoracoscapular")
+    if args.model == "thoracoscapular":
+        return _stability_thoracoscapular(args)
     from ..io.result_folder import ResultFolder
     from ..shoulder3d.orthoload import TASKS, subject_parameters
     from ..studies.stability_study import run_study
@@ -101,6 +107,34 @@ def _stability(args) -> int:
     with ResultFolder(args.out, outputs.stability_files(), args.force) as staging:
         res = run_study(tuple(tasks), not args.no_sensitivity, echo, args.every, params=subject)
         outputs.save_stability_study(staging, res)
+    for t, r in outputs.best_rows(res.parts["rows"], tasks).items():
+        print(f"{t}: lowest magnitude RMSE {r['rmse_BW_pct']:.1f} %BW ({r['formulation']})")
+    print(f"written to {args.out}")
+    return options.EXIT_OK
+
+
+def _stability_thoracoscapular(args) -> int:
+    import numpy as np
+
+    from ..io.result_folder import ResultFolder
+    from ..osim.glenoid import head_to_glenoid_m
+    from ..osim.tasks import TASKS, model_path, motion_path, published
+    from ..studies.osim_stability import run_osim_study
+    from .recruit_osim import motion_maps
+
+    tasks = options.name_list("--tasks", args.tasks, TASKS)
+    if args.every != 1 or args.config is not None:
+        raise InputError("--every" if args.every != 1 else "--config", "not for --model thoracoscapular (every "
+                         "frame of the published motions is solved)")
+    options.require_plotting()
+    maps = {t: motion_maps(model_path(t), motion_path(t), args.cache, False)[0] for t in tasks}
+
+    def echo(task, label, row):
+        print(f"  {task:9s} {label:24s} RMSE {row['rmse_BW_pct']:6.1f} %BW, {row['task_s']:5.2f} s", flush=True)
+    with ResultFolder(args.out, outputs.osim_stability_files(), args.force) as staging:
+        res = run_osim_study(maps.get, published, tuple(tasks), not args.no_sensitivity, on_run=echo)
+        d_mm = float(1e3 * np.mean([head_to_glenoid_m(m.markers).mean() for m in maps.values()]))
+        outputs.save_osim_stability_study(staging, res, d_mm)
     for t, r in outputs.best_rows(res.parts["rows"], tasks).items():
         print(f"{t}: lowest magnitude RMSE {r['rmse_BW_pct']:.1f} %BW ({r['formulation']})")
     print(f"written to {args.out}")

@@ -17,8 +17,10 @@ from . import options
 
 
 def add_arguments(st) -> None:
-    st.add_argument("--model", default="ac", help="uncertainty: ac (default), bs, algebraic, stability "
-                    "(a formulation against the in vivo force) or ishigami (the check of the indices)")
+    st.add_argument("--model", default=None, help="uncertainty: ac (default), bs, algebraic, stability "
+                    "(a formulation against the in vivo force) or ishigami (the check of the indices); stability: 3d "
+                    "(default, the six-muscle model) or thoracoscapular (the OpenSim model of Hasan et al. 2025; "
+                    "needs the extra opensim)")
     st.add_argument("--ranges", metavar="FILE.toml", help="uncertainty: the inputs' ranges (see --example-ranges)")
     st.add_argument("--method", default="sobol", help="uncertainty: sobol (default), morris or mc")
     st.add_argument("--samples", type=int, default=256, metavar="N",
@@ -67,7 +69,7 @@ def prepare(args) -> dict:
     if args.workers is not None and not 1 <= args.workers <= 1024:
         raise InputError("--workers", f"{args.workers} is outside the allowed range [1, 1024]")
     angles = sweep_angles(args.start, args.stop, args.step)
-    model = adapter(args.model, angles, options.shoulder_parameters(args), options.fe_parameters(args),
+    model = adapter(args.model or "ac", angles, options.shoulder_parameters(args), options.fe_parameters(args),
                     args.formulation, args.task)
     base = model.base()
     if args.ranges:
@@ -75,7 +77,7 @@ def prepare(args) -> dict:
     elif model.default_ranges is not None:
         data, source = model.default_ranges, "--ranges"
     else:
-        raise InputError("--ranges", f"required for --model {args.model} (see --example-ranges)")
+        raise InputError("--ranges", f"required for --model {args.model or 'ac'} (see --example-ranges)")
     ranges = parse_ranges(data, base, source)
     check_ranges(ranges, base, model.build, source)
     prob = problem(ranges)

@@ -104,3 +104,29 @@ def uncertainty_markdown(summary: dict) -> str:
         md += ["", "| input | " + " | ".join(keys) + " |", "| --- |" + " --- |" * len(keys)]
         md += [f"| `{g}` | " + " | ".join(f"{v[k]:.3f}" for k in keys) + " |" for g, v in entry["indices"].items()]
     return "\n".join(md) + "\n"
+
+
+def osim_stability_markdown(rows) -> str:
+    """One line per task and variant of the thoracoscapular stability study: against the in
+    vivo force and against the published solution of the same variant."""
+    from ..stability.formulations import Stability  # the stability family only where reported
+    from ..studies.stability_study import label_of
+
+    lines = ["| task | formulation | RMSE (%BW) | published RMSE | max over / under (%BW) | peak / measured (%BW) | "
+             "direction error (deg) | vs published: median / max (%) | direction (deg) | objective ratio | "
+             "published infeasible frames | s |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        label = label_of(Stability(r["formulation"], u=r["u"], scale=r["scale"]))
+        lines.append(f"| {r['task']} | {label} | {r['rmse_BW_pct']:.1f} | "
+                     f"{_maybe(r['published_rmse_BW_pct'], '.1f')} | {r['max_over_BW_pct']:+.1f} / "
+                     f"{r['max_under_BW_pct']:+.1f} | {r['peak_BW_pct']:.0f} / "
+                     f"{r['measured_peak_BW_pct']:.0f} | {r['direction_error_deg']:.1f} | "
+                     f"{_maybe(r['agree_median_pct'], '.2f')} / {_maybe(r['agree_max_pct'], '.2f')} | "
+                     f"{_maybe(r['agree_direction_max_deg'], '.2f')} | {_maybe(r['objective_ratio_median'], '.5f')} | "
+                     f"{_maybe(r['published_infeasible_frames'], '.0f')} | {r['task_s']:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def _maybe(value, fmt: str) -> str:
+    return "-" if value is None or not np.isfinite(value) else format(value, fmt)

@@ -24,25 +24,50 @@ def draw_perimeters(ax, distance_mm: float, names=("circle", "ellipse", "polynom
         ax.plot(r * v[:, 1], r * v[:, 0], ls, color="0.4", lw=0.8, label=f"{name} perimeter")
 
 
-def plot_magnitudes(tables: dict, meas_all: dict, path, body_weight_N: float) -> None:
-    fig, axes = plt.subplots(1, len(tables), figsize=(5 * len(tables), 4), constrained_layout=True, squeeze=False)
-    for ax, (task, runs) in zip(axes[0], tables.items()):
+def body_weights(table: dict) -> np.ndarray:
+    """The GH force in body weights of a run of any model (3D: R_BW; OpenSim: F_GH_BW)."""
+    return table["F_GH_BW"] if "F_GH_BW" in table else table["R_BW"]
+
+
+def _draw_magnitudes(axes, tables: dict, meas_all: dict, body_weight_N: float) -> None:
+    for ax, (task, runs) in zip(axes, tables.items()):
         meas = meas_all[task]
         ax.plot(meas.t, 100 * meas.magnitude / body_weight_N, "k-", lw=2.5, label="in vivo (S8R)")
         for name in FORMULATIONS:
             if name in runs:
-                ax.plot(runs[name]["time_s"], 100 * runs[name]["R_BW"], color=COLORS[name], lw=1, label=name)
+                ax.plot(runs[name]["time_s"], 100 * body_weights(runs[name]), color=COLORS[name], lw=1, label=name)
         ax.set(title=f"{task} raise", xlabel="time (s)", ylabel="GH force (%BW)")
         ax.grid(alpha=0.3)
-    axes[0][0].legend(fontsize=7, ncol=2)
+    axes[0].legend(fontsize=7, ncol=2)
+
+
+def plot_magnitudes(tables: dict, meas_all: dict, path, body_weight_N: float) -> None:
+    fig, axes = plt.subplots(1, len(tables), figsize=(5 * len(tables), 4), constrained_layout=True, squeeze=False)
+    _draw_magnitudes(axes[0], tables, meas_all, body_weight_N)
+    _save(fig, path)
+
+
+def plot_figure3(tables: dict, meas_all: dict, rows, path, body_weight_N: float, title: str) -> None:
+    """Hasan et al. 2025 Fig. 3: (a-c) the GH force against in vivo per task, (d) the
+    largest errors (bars) and the RMSE (dots)."""
+    fig = plt.figure(figsize=(15, 8), constrained_layout=True)
+    grid = fig.add_gridspec(2, len(tables))
+    _draw_magnitudes([fig.add_subplot(grid[0, j]) for j in range(len(tables))], tables, meas_all, body_weight_N)
+    _draw_errors(fig.add_subplot(grid[1, :]), rows)
+    fig.suptitle(title)
     _save(fig, path)
 
 
 def plot_errors(rows, path) -> None:
     """Bars: largest over- and underestimation; dots: RMSE (Hasan et al. 2025 Fig. 3d)."""
+    fig, ax = plt.subplots(figsize=(11, 4), constrained_layout=True)
+    _draw_errors(ax, rows)
+    _save(fig, path)
+
+
+def _draw_errors(ax, rows) -> None:
     tasks = list(dict.fromkeys(r["task"] for r in rows))
     base = [r for r in rows if r["u"] == 3.0 and r["scale"] == 1.0]
-    fig, ax = plt.subplots(figsize=(11, 4), constrained_layout=True)
     width = 0.8 / len(FORMULATIONS)
     for j, name in enumerate(FORMULATIONS):
         sel = [next((r for r in base if r["task"] == t and r["formulation"] == name), None) for t in tasks]
@@ -57,7 +82,6 @@ def plot_errors(rows, path) -> None:
     ax.set(ylabel="error in GH force (%BW)")
     ax.legend(fontsize=8, ncol=4)
     ax.grid(alpha=0.3, axis="y")
-    _save(fig, path)
 
 
 def plot_directions(runs: dict, meas, path, title: str, distance_mm: float) -> None:
@@ -90,7 +114,7 @@ def plot_sensitivity(runs: dict, meas, path, title: str, body_weight_N: float, d
         ax.plot(meas.t, 100 * meas.magnitude / body_weight_N, "k-", lw=2, label="in vivo")
         for lab in labels:
             t = runs[lab]
-            ax.plot(t["time_s"], 100 * t["R_BW"], lw=1, label=lab)
+            ax.plot(t["time_s"], 100 * body_weights(t), lw=1, label=lab)
             ax2.plot(distance_mm * t["direction_ap"], distance_mm * t["direction_si"], lw=1, label=lab)
         draw_perimeters(ax2, distance_mm, names=(REGISTRY[name].perimeter or "circle",))
         ax.set(title=f"{name}: {field}", xlabel="time (s)", ylabel="GH force (%BW)")
@@ -107,7 +131,7 @@ def plot_recruit(table: dict, path, title: str, x_key: str, x_label: str, distan
     """One recruitment run: muscle forces, GH force (%BW), direction on the glenoid plane."""
     fig, axes = plt.subplots(1, 3, figsize=(15, 4), constrained_layout=True)
     x = table[x_key]
-    bw = table["F_GH_BW"] if "F_GH_BW" in table else table["R_BW"]
+    bw = body_weights(table)
     muscles_and_joint(axes[0], axes[1], x, {m: table[f"F_{m}_N"] for m in MUSCLES}, 100 * bw, x_label,
                       "muscle force (N)", "GH force (%BW)")
     ap = table.get("direction_ap", np.zeros_like(x))

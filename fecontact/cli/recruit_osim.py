@@ -1,0 +1,139 @@
+"""``fecontact recruit --model thoracoscapular``: recruitment with a stability formulation on
+an OpenSim model, a shipped Orthoload task (``--task``) or any model and motion (``--osim``,
+``--motion``). The OpenSim maps of a motion are cached (see ``fecontact.io.maps_cache``)."""
+
+from __future__ import annotations
+
+import platform
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .._version import __version__
+from ..errors import InputError
+from ..stability.formulations import Stability
+from . import options
+
+FILES = ("recruit.csv", "recruit.json", "activations.png", "force_magnitude.png", "force_direction.png")
+
+
+def add_arguments(rc) -> None:
+    rc.add_argument("--osim", default=None, metavar="MODEL.osim", help="thoracoscapular: any OpenSim model (with "
+                    "--motion); it needs the joint GlenoHumeral and the markers Glenoid_Center, HumHead_Center, "
+                    "Glenoid_Edge")
+    rc.add_argument("--body-weight", type=float, default=None, metavar="N",
+                    help="thoracoscapular: body weight for %%BW (default 830 N with --task; required with --osim)")
+    rc.add_argument("--reserve-rule", default=None, choices=["joint", "position"],
+                    help="thoracoscapular: which reserves take --reserve-weight: those of the glenohumeral and "
+                    "scapulothoracic coordinates (joint; default with --osim) or the published solver's "
+                    "(position; default with --task)")
+    rc.add_argument("--cache", default=None, metavar="DIR", help="thoracoscapular: folder of the cached OpenSim maps "
+                    "(default $FECONTACT_CACHE or ~/.cache/fecontact)")
+    rc.add_argument("--rebuild-cache", action="store_true", help="thoracoscapular: recompute the maps")
+
+
+def _progress(label: str):
+    from tqdm import tqdm
+
+    bar = None
+
+    def on_frame(k: int, n: int) -> None:
+        nonlocal bar
+        if bar is None:
+            bar = tqdm(total=n, unit="frame", desc=f"OpenSim maps of {label}", file=sys.stderr, disable=None,
+                       leave=False)
+        bar.update(1)
+        if k == n:
+            bar.close()
+    return on_frame
+
+
+def _inputs(args):
+    """(model file, motion file, task or None, body weight, reserve rule)."""
+    for flag, value in (("--movement", args.movement), ("--hand-mass", args.hand_mass), ("--config", args.config),
+                        ("--step", args.step)):
+        if value is not None:
+            raise InputError(flag, "not for --model thoracoscapular (its model file sets the body and the motion)")
+    if args.task is not None:
+        if args.osim is not None or args.motion is not None:
+            raise InputError("--task", "give either --task or --osim with --motion, not both")
+        from ..osim.tasks import model_path, motion_path
+
+        bw = 830.0 if args.body_weight is None else args.body_weight
+        return model_path(args.task), motion_path(args.task), args.task, bw, args.reserve_rule or "position"
+    if args.osim is None or args.motion is None:
+        raise InputError("--task", "give --task lateral|anterior|posterior, or --osim MODEL.osim with --motion IK.mot")
+    if args.body_weight is None:
+        raise InputError("--body-weight", "required with --osim: the subject's body weight in N (for %BW)")
+    return Path(args.osim), Path(args.motion), None, args.body_weight, args.reserve_rule or "joint"
+
+
+def motion_maps(model, motion, cache, rebuild: bool):
+    """The maps of a motion, from the cache or built; (maps, cache file, build seconds or None)."""
+    from ..io.maps_cache import cached_maps
+    from ..osim.linear_maps import build_maps
+    from ..osim.model import opensim_package
+
+    opensim_package()
+    return cached_maps(model, motion, lambda: build_maps(model, motion, on_frame=_progress(Path(motion).stem)),
+                       cache_dir=cache, rebuild=rebuild)
+
+
+def versions() -> dict:
+    import clarabel
+    import scipy
+
+    from ..osim.model import opensim_package
+
+    return {"fecontact": __version__, "python": platform.python_version(), "numpy": np.__version__,
+            "scipy": scipy.__version__, "clarabel": clarabel.__version__,
+            "opensim": str(opensim_package().__version__)}
+
+
+def run(args, st: Stability) -> int:
+    from ..io.files import write_json, write_table
+    from ..io.result_folder import ResultFolder
+    from ..osim.glenoid import head_to_glenoid_m
+    from ..studies.osim_recruit import recruit
+    from ..studies.osim_stability import solve_path, thoracoscapular_stability
+
+    model, motion, task, bw, rule = _inputs(args)
+    if not (np.isfinite(bw) and bw > 0):
+        raise InputError("--body-weight", f"{bw:g} N not allowed: a body weight > 0 N")
+    if task is not None:
+        st = thoracoscapular_stability(st)
+    options.require_plotting()
+    t0 = time.perf_counter()
+    maps, cache_file, built = motion_maps(model, motion, args.cache, args.rebuild_cache)
+    maps_s = time.perf_counter() - t0
+    res = recruit(maps, st, bw, rule, path=solve_path(st) if args.path == "auto" else args.path)
+    table = res.table()
+    meas = None
+    if task is not None:
+        from ..shoulder3d.orthoload import measured
+
+        meas = measured(task, maps.t)
+    with ResultFolder(args.out, FILES, args.force) as staging:
+        write_table(staging / "recruit.csv", table, list(table))
+        meta = dict(res.meta, model_file=str(model), motion_file=str(motion), task=task, maps_cache=str(cache_file),
+                    maps_from_cache=built is None, timings_s={"maps": maps_s, "solve": res.meta["wall_s"]},
+                    stability_parameters=st.__dict__, versions=versions())
+        write_json(staging / "recruit.json", meta)
+        _figures(staging, table, maps, st, meas, bw, float(1e3 * np.mean(head_to_glenoid_m(maps.markers))))
+    failed = len(res.meta["failed_frames"])
+    print(f"thoracoscapular recruitment ({st.name}, {maps.motion}): {maps.frames} frames, peak GH force "
+          f"{100 * np.nanmax(table['F_GH_BW']):.1f} %BW, {failed} frames without a solution; maps "
+          f"{'from the cache' if built is None else f'built in {built:.1f} s'}, solved in {res.meta['wall_s']:.2f} s;"
+          f" written to {args.out}")
+    return options.EXIT_OK if failed == 0 else options.EXIT_SOLVER
+
+
+def _figures(out: Path, table, maps, st: Stability, meas, bw: float, distance_mm: float) -> None:
+    from ..plotting.osim import plot_activations, plot_force_direction, plot_force_magnitude
+
+    name = f"{maps.motion}, {st.name}"
+    plot_activations(table, maps.muscles, out / "activations.png", f"muscle activations ({name})")
+    plot_force_magnitude(table, out / "force_magnitude.png", f"GH force ({name})", meas, bw)
+    plot_force_direction(table, out / "force_direction.png", f"GH force direction ({name})", st, distance_mm, meas)
