@@ -1,0 +1,304 @@
+"""Recruitment on the OpenSim thoracoscapular model against the published per-frame solutions
+of Hasan et al. 2025 and their in vivo RMSE, the OpenSim maps against OpenSim itself, the
+cache, and the command line's one-line errors."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import numpy as np
+import pytest
+
+from fecontact.cli.main import main
+from fecontact.io.files import read_table
+from fecontact.io.maps_cache import cache_file, cached_maps
+from fecontact.osim.glenoid import glenoid_axes
+from fecontact.osim.recruitment import activation_bounds, reachable_equality, reserve_weights
+from fecontact.osim.tasks import (
+    PUBLISHED_RMSE_BW_PCT,
+    RESERVE_RULE,
+    TASKS,
+    model_path,
+    motion_path,
+    published,
+    variant_key,
+)
+from fecontact.shoulder3d.orthoload import BODY_WEIGHT_N, measured
+from fecontact.stability.formulations import Stability
+from fecontact.studies.osim_recruit import recruit
+from fecontact.studies.osim_stability import agreement, in_vivo, solve_path, thoracoscapular_stability
+
+osim = pytest.importorskip("opensim", reason="the opensim extra is not installed")
+
+from fecontact.osim.linear_maps import build_maps  # noqa: E402  (needs opensim)
+
+
+@pytest.fixture(scope="session")
+def cache_dir(tmp_path_factory):
+    return tmp_path_factory.mktemp("maps-cache")
+
+
+@pytest.fixture(scope="session")
+def maps(cache_dir):
+    """The three tasks' maps, built once with OpenSim (about 2.3 s each) into a test cache."""
+    return {t: cached_maps(model_path(t), motion_path(t), lambda t=t: build_maps(model_path(t), motion_path(t)),
+                           cache_dir)[0] for t in TASKS}
+
+
+def _run(maps, name, **kw):
+    st = thoracoscapular_stability(Stability(name, **kw))
+    return st, recruit(maps, st, BODY_WEIGHT_N, RESERVE_RULE, path=solve_path(st)).table()
+
+
+# ------------------------------------------------------------------ the maps against OpenSim
+
+def test_rebuilt_frames_match_the_cache_and_both_routes_agree(maps):
+    """A few frames rebuilt with OpenSim, by the unit-path route and by the published route
+    (one actuation override per unknown), against the cached maps."""
+    frames = [0, 77, 200]
+    for method in ("unit-paths", "overrides"):
+        m = build_maps(model_path("lateral"), motion_path("lateral"), method=method, frames=frames)
+        ref = maps["lateral"].subset(frames)
+        for name in ("acceleration", "acceleration0", "reaction", "reaction0", "markers", "active", "passive"):
+            a, b = getattr(m, name), getattr(ref, name)
+            assert np.abs(a - b).max() <= 1e-9 * max(np.abs(b).max(), 1.0), (method, name)
+
+
+def test_maps_predict_a_direct_realisation(maps):
+    """Accelerations and reaction of random activations and reserves, realised directly in
+    OpenSim (every muscle at a AF + PF at once), against A x + b and G x + g."""
+    from fecontact.osim.linear_maps import _Realizer
+    from fecontact.osim.model import layout, load_model
+
+    m = maps["anterior"]
+    model = load_model(model_path("anterior"))
+    rz = _Realizer(model, layout(model), "overrides")
+    rng = np.random.default_rng(3)
+    for k in (10, 120):
+        rz.set_state(m.t[k], m.q[k], m.qdot[k])
+        x = np.concatenate([rng.uniform(0, 1, m.n_muscles), rng.normal(0, 2, len(m.reserves))])
+        for i, mus in enumerate(rz.muscles):
+            mus.setOverrideActuation(rz.state, float(x[i] * m.active[k, i] + m.passive[k, i]))
+        for j, r in enumerate(rz.reserves):
+            rz._control(r, x[m.n_muscles + j])
+        acc, force = rz.response()
+        assert acc == pytest.approx(m.acceleration[k] @ x + m.acceleration0[k], rel=1e-9, abs=1e-9)
+        assert force == pytest.approx(m.reaction[k] @ x + m.reaction0[k], rel=1e-9, abs=1e-7)
+
+
+def test_closed_chain_rank_and_projection(maps):
+    """The acceleration map has rank 11 (lateral), 13 (anterior), 14 (posterior) of 17; the
+    projected target is the least-squares one (its residual is orthogonal to the range)."""
+    for task, rank in (("lateral", 11), ("anterior", 13), ("posterior", 14)):
+        m = maps[task]
+        A, b, q = m.acceleration[50], m.acceleration0[50], m.qddot[50]
+        W, Q, r = reachable_equality(A, b, q)
+        assert r == rank
+        x = np.linalg.lstsq(W, Q, rcond=None)[0]
+        residual = A @ x + b - q
+        assert np.abs(A.T @ residual).max() <= 1e-8 * np.abs(A).max() * np.abs(residual).max()
+        assert np.linalg.norm(residual) == pytest.approx(np.linalg.norm(A @ np.linalg.lstsq(A, q - b, rcond=None)[0]
+                                                                        + b - q), rel=1e-8)
+
+
+def test_glenoid_frame_is_orthonormal_and_anatomical(maps):
+    ax = glenoid_axes(maps["lateral"].markers)
+    assert np.einsum("nij,nkj->nik", ax, ax) == pytest.approx(np.broadcast_to(np.eye(3), ax.shape), abs=1e-12)
+    # on a right shoulder superior x anterior points medially, against the outward normal
+    assert np.linalg.det(ax) == pytest.approx(-np.ones(len(ax)))
+    # arm at the side (frame 0): superior is up, anterior is forward, the normal faces out laterally
+    assert ax[0, 0] @ [0, 1, 0] > 0.95 and ax[0, 1] @ [1, 0, 0] > 0.6 and ax[0, 2] @ [0, 0, 1] > 0.5
+
+
+# ------------------------------------------------------------------ the problem's pieces
+
+def test_activation_bounds_of_belli_2023():
+    a = np.array([0.0, 0.2, 0.5, 1.0])
+    lb, ub = activation_bounds(a, 0.02)
+    # dt / t_deact = 0.5 and dt / t_act = 2: lb = a - a (0.5 + 1.5 a) / 2, ub = 1
+    assert lb == pytest.approx(a - a * (0.5 + 1.5 * a) / 2) and ub == pytest.approx(np.ones(4))
+    lb, ub = activation_bounds(a, 0.002)
+    assert ub == pytest.approx(np.minimum(a + (1 - a) * 0.2 / (0.5 + 1.5 * a), 1))
+
+
+def test_reserve_weight_rules(maps):
+    m = maps["lateral"]
+    by_joint = dict(zip(m.reserves, reserve_weights(m, 10.0, "joint")))
+    assert by_joint["shoulder_elv_actuator"] == by_joint["scapula_winging_actuator"] == 10.0
+    assert by_joint["clav_prot_actuator"] == by_joint["elbow_actuator"] == 1.0
+    by_position = dict(zip(m.reserves, reserve_weights(m, 10.0, "position")))
+    # the published solver's indexing: the 9th to 15th actuators take the weight
+    assert by_position["clav_prot_actuator"] == 10.0 and by_position["shoulder_elv_actuator"] == 1.0
+    assert sum(by_position.values()) == sum(by_joint.values())
+
+
+# ------------------------------------------------------------------ against the published solutions
+
+@pytest.mark.parametrize("task", list(TASKS))
+@pytest.mark.parametrize("name", ["none", "circle"])
+def test_agrees_with_the_published_solutions(maps, task, name):
+    """Per frame: GH force magnitude within 0.5 % (median) and 3 % (largest), direction
+    within 1 degree, and the objective no higher than the published one (median)."""
+    st, table = _run(maps[task], name)
+    assert table["success"].all()
+    a = agreement(table, maps[task], st, published(name, task))
+    assert a["agree_median_pct"] <= 0.5 and a["agree_max_pct"] <= 3.0 and a["agree_direction_max_deg"] <= 1.0
+    assert a["objective_ratio_median"] <= 1.0 + 1e-4
+
+
+@pytest.mark.parametrize("task", list(TASKS))
+def test_other_formulations_agree_as_closely(maps, task):
+    for name, kw in (("ellipse", {}), ("polynomial", {}), ("planar", {}), ("curve", {}), ("planar", {"u": 1.0}),
+                     ("curve", {"u": 1.0}), ("polynomial", {"scale": 2.0})):
+        st, table = _run(maps[task], name, **kw)
+        a = agreement(table, maps[task], st, published(variant_key(name, st.u, st.scale), task))
+        assert a["agree_median_pct"] <= 0.5 and a["agree_max_pct"] <= 3.0, (name, kw, a)
+        assert a["agree_direction_max_deg"] <= 1.0, (name, kw, a)
+
+
+def test_point_and_conditional_are_feasible_and_no_costlier(maps):
+    """The published Point solutions leave the glenoid axis, the published Conditional ones
+    stop at costlier points: fecontact's are on the axis, and cost less, frame by frame."""
+    m = maps["lateral"]
+    st, table = _run(m, "point")
+    a = agreement(table, m, st, published("point", "lateral"))
+    assert np.nanmax(table["r_sc"]) <= 1e-6 and a["published_infeasible_frames"] == m.frames
+    st, table = _run(m, "conditional")
+    pub = published("conditional", "lateral")
+    from fecontact.studies.osim_stability import objective_of
+
+    w = np.concatenate([np.ones(m.n_muscles), reserve_weights(m, 10.0, RESERVE_RULE)])
+    ratio = table["objective"] / objective_of(m, st, w, np.column_stack([pub.activations, pub.reserves]))
+    assert np.all(ratio <= 1 + 1e-4) and np.median(ratio) < 0.95
+
+
+def test_planar_sqp_reaches_the_global_scan(maps):
+    m = maps["anterior"].subset(np.arange(60, 90))
+    st = Stability("planar")
+    scan = recruit(m, st, BODY_WEIGHT_N, RESERVE_RULE, path="convex").table()
+    sqp = recruit(m, st, BODY_WEIGHT_N, RESERVE_RULE, path="nonlinear").table()
+    assert sqp["objective"] == pytest.approx(scan["objective"], rel=1e-6)
+
+
+@pytest.mark.parametrize("task", list(TASKS))
+def test_in_vivo_rmse_of_the_paper(maps, task):
+    """Magnitude RMSE against the in vivo force within 0.5 %BW of Hasan et al. 2025's, for
+    None, Circle, Ellipse, Polynomial, Planar and Curve."""
+    meas = measured(task, maps[task].t)
+    for name in ("none", "circle", "ellipse", "polynomial", "planar", "curve"):
+        _, table = _run(maps[task], name)
+        rmse = in_vivo(table, meas, BODY_WEIGHT_N)["rmse_BW_pct"]
+        assert rmse == pytest.approx(PUBLISHED_RMSE_BW_PCT[task][name], abs=0.5), name
+
+
+# ------------------------------------------------------------------ the cache
+
+def test_cache_reuses_and_rebuilds(maps, cache_dir, tmp_path):
+    built = []
+
+    def build():
+        built.append(1)
+        return maps["posterior"]
+    again, path, seconds = cached_maps(model_path("posterior"), motion_path("posterior"), build, cache_dir)
+    assert seconds is None and not built and path.is_file()
+    assert np.array_equal(again.acceleration, maps["posterior"].acceleration)
+    edited = tmp_path / "edited.mot"
+    edited.write_text(motion_path("posterior").read_text() + "\n")
+    assert cache_file(cache_dir, model_path("posterior"), edited, "unit-paths") != path
+    path.write_bytes(b"truncated")                    # a broken cache file is rebuilt, not trusted
+    cached_maps(model_path("posterior"), motion_path("posterior"), build, cache_dir)
+    assert built == [1]
+
+
+# ------------------------------------------------------------------ the command line
+
+def test_recruit_writes_the_columns_and_figures(maps, cache_dir, tmp_path, capsys):
+    out = tmp_path / "r"
+    assert main(["recruit", "--model", "thoracoscapular", "--task", "lateral", "--stability", "circle",
+                 "--cache", str(cache_dir), "--out", str(out)]) == 0
+    t = read_table(out / "recruit.csv")
+    for col in ("time_s", "F_GH_x_N", "F_GH_y_N", "F_GH_z_N", "F_GH_N", "F_GH_BW", "F_GH_compression_N",
+                "F_GH_superior_N", "F_GH_anterior_N", "r_sc", "a_Supraspinatus_A", "reserve_shoulder_elv",
+                "acc_residual", "solve_ms"):
+        assert col in t, col
+    assert len(t["time_s"]) == 201 and np.all(t["r_sc"] <= 0.5 + 1e-6)
+    assert t["F_GH_BW"] == pytest.approx(t["F_GH_N"] / 830.0)
+    meta = json.loads((out / "recruit.json").read_text())
+    assert meta["maps_from_cache"] and meta["versions"]["opensim"] and meta["stability"] == "circle"
+    for f in ("activations.png", "force_magnitude.png", "force_direction.png"):
+        assert (out / f).stat().st_size > 10_000
+
+
+def test_recruit_any_model_and_motion(cache_dir, tmp_path, capsys):
+    out = tmp_path / "any"
+    assert main(["recruit", "--model", "thoracoscapular", "--osim", str(model_path("posterior")), "--motion",
+                 str(motion_path("posterior")), "--body-weight", "700", "--cache", str(cache_dir),
+                 "--out", str(out)]) == 0
+    meta = json.loads((out / "recruit.json").read_text())
+    assert meta["reserve_rule"] == "joint" and meta["body_weight_N"] == 700.0
+
+
+def test_study_thoracoscapular(maps, cache_dir, tmp_path, capsys):
+    out = tmp_path / "s"
+    assert main(["study", "stability", "--model", "thoracoscapular", "--tasks", "posterior", "--no-sensitivity",
+                 "--cache", str(cache_dir), "--out", str(out)]) == 0
+    t = read_table(out / "stability_summary.csv")
+    assert len(t["rmse_BW_pct"]) == 8 and (out / "figure3.png").exists()
+    assert np.nanmax(np.abs(t["rmse_BW_pct"] - t["published_rmse_BW_pct"])) <= 0.5
+
+
+def _motion(tmp_path, rows=None, columns=None, nan=False):
+    """A copy of the posterior raise, cut to ``rows`` frames, with other columns or a NaN."""
+    text = motion_path("posterior").read_text().splitlines()
+    k = next(i for i, line in enumerate(text) if line.strip().lower() == "endheader")
+    header, names, data = text[:k + 1], text[k + 1].split(), text[k + 2:]
+    if columns:
+        names = [columns.get(n, n) for n in names]
+    if rows is not None:
+        data = data[:rows]
+    if nan:
+        cells = data[5].split()
+        cells[3] = "NaN"
+        data[5] = "\t".join(cells)
+    path = tmp_path / "bad.mot"
+    path.write_text("\n".join(header + ["\t".join(names)] + data) + "\n")
+    return path
+
+
+@pytest.mark.parametrize("case, field", [("one frame", "--motion"), ("nan", "--motion"), ("columns", "--motion"),
+                                         ("osim", "--osim"), ("task", "--task"), ("no body weight", "--body-weight"),
+                                         ("both", "--task")])
+def test_bad_input_is_one_line(tmp_path, capsys, case, field):
+    argv = ["recruit", "--model", "thoracoscapular", "--cache", str(tmp_path / "cache"), "--out", str(tmp_path / "o")]
+    osim_file = str(model_path("posterior"))
+    if case == "one frame":
+        argv += ["--osim", osim_file, "--motion", str(_motion(tmp_path, rows=1)), "--body-weight", "830"]
+    elif case == "nan":
+        argv += ["--osim", osim_file, "--motion", str(_motion(tmp_path, nan=True)), "--body-weight", "830"]
+    elif case == "columns":
+        argv += ["--osim", osim_file, "--motion", str(_motion(tmp_path, columns={"shoulder_elv": "elevation"})),
+                 "--body-weight", "830"]
+    elif case == "osim":
+        broken = tmp_path / "broken.osim"
+        broken.write_text("<OpenSimDocument><Model>not a model")
+        argv += ["--osim", str(broken), "--motion", str(motion_path("posterior")), "--body-weight", "830"]
+    elif case == "task":
+        argv += ["--task", "sideways"]
+    elif case == "no body weight":
+        argv += ["--osim", osim_file, "--motion", str(motion_path("posterior"))]
+    else:
+        argv += ["--task", "lateral", "--osim", osim_file]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert field in err and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "o").exists()
+
+
+def test_without_opensim_the_error_names_the_install(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "opensim", None)          # import opensim now raises ImportError
+    assert main(["recruit", "--model", "thoracoscapular", "--task", "lateral", "--cache", str(tmp_path / "c"),
+                 "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "pip install 'fecontact[opensim]'" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists() and not (tmp_path / "c").exists()
