@@ -19,7 +19,7 @@ def run(name: str, tmp_path, monkeypatch) -> dict:
 
 def test_every_example_is_tested():
     tested = {"algebraic_sweep.py", "bs_vs_algebraic.py", "handheld_load.py", "humeral_translation.py",
-              "stability_formulations.py", "capsule.py", "sensitivity_screening.py"}
+              "stability_formulations.py", "capsule.py", "sensitivity_screening.py", "thoracoscapular_recruitment.py"}
     assert {p.name for p in EXAMPLES.glob("*.py")} == tested
 
 
@@ -118,3 +118,10 @@ def test_sensitivity_screening(tmp_path, monkeypatch):
     assert v["y"][0] == pytest.approx(direct, abs=1e-9)
     assert set(v["ranking"]) == {"muscles.SS.ratio", "fe.thickness_mm", "fe.head_radius_mm"}
     assert v["ranking"][0] == "fe.head_radius_mm"
+
+
+def test_thoracoscapular_recruitment(tmp_path, monkeypatch):
+    pytest.importorskip("opensim", reason="the opensim extra is not installed")
+    v = run("thoracoscapular_recruitment.py", tmp_path, monkeypatch)
+    for name, value in v["rmse"].items():                 # Hasan et al. 2025 Fig. 3d, posterior raise
+        assert value == pytest.approx(v["PUBLISHED_RMSE_BW_PCT"]["posterior"][name], abs=0.5), name

@@ -199,6 +199,8 @@ def build_maps(model_path, motion_path, method: str = "unit-paths", frames=None,
     st = coordinate_state(type(motion)(motion.name, motion.t, lay.coordinates, motion.values[:, cols],
                                        motion.in_degrees), lay.rotational)
     ks = np.arange(len(st.t)) if frames is None else np.asarray(frames, int)
+    if ks.size == 0 or ks.min() < 0 or ks.max() >= len(st.t):
+        raise InputError("frames", f"frame indices must lie in 0..{len(st.t) - 1}")
     rz = _Realizer(model, lay, method)
     n, nc, nm, nx = len(ks), len(lay.coordinates), len(lay.muscles), len(lay.muscles) + len(lay.reserves)
     out = {"acceleration": np.zeros((n, nc, nx)), "acceleration0": np.zeros((n, nc)),
