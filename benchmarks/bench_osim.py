@@ -40,7 +40,8 @@ def main():
     args = ap.parse_args()
     maps = {}
     print("with OpenSim (maps of every frame, then the Circle solve):")
-    print("| task | frames | maps (s) | ms per frame | override route, ms per frame (with the model's loading) | + circle solve (s) |")
+    print("| task | frames | maps (s) | ms per frame | override route, ms per frame (with the model's loading) "
+          "| + circle solve (s) |")
     print("| --- | --- | --- | --- | --- | --- |")
     for task in TASKS:
         t0 = time.perf_counter()
@@ -51,18 +52,18 @@ def main():
         t0 = time.perf_counter()
         recruit(maps[task], Stability("circle"), BODY_WEIGHT_N, RESERVE_RULE)
         solve = time.perf_counter() - t0
-        print(f"| {task} | {n} | {build:.2f} | {1e3 * build / n:.1f} | {1e3 * over.build_s / len(OVERRIDE_SAMPLE):.1f} | "
-              f"{build + solve:.2f} |")
+        per_override = 1e3 * over.build_s / len(OVERRIDE_SAMPLE)
+        print(f"| {task} | {n} | {build:.2f} | {1e3 * build / n:.1f} | {per_override:.1f} | {build + solve:.2f} |")
     print(f"\nfrom the cache (best of {args.repeat}), s per task:")
     print("| formulation | " + " | ".join(TASKS) + " | path |")
     print("| --- |" + " --- |" * (len(TASKS) + 1))
     for name in FORMULATIONS:
         st = thoracoscapular_stability(Stability(name))
-        row = [best(lambda t=t: recruit(maps[t], st, BODY_WEIGHT_N, RESERVE_RULE, path=solve_path(st)), args.repeat)
-               for t in TASKS]
+        row = [best(lambda t=t, st=st: recruit(maps[t], st, BODY_WEIGHT_N, RESERVE_RULE, path=solve_path(st)),
+                    args.repeat) for t in TASKS]
         print(f"| {name} | " + " | ".join(f"{v:.2f}" for v in row) + f" | {solve_path(st)} |")
     st = Stability("planar")
-    row = [best(lambda t=t: recruit(maps[t], st, BODY_WEIGHT_N, RESERVE_RULE, path="convex"), 1) for t in TASKS]
+    row = [best(lambda t=t, st=st: recruit(maps[t], st, BODY_WEIGHT_N, RESERVE_RULE, path="convex"), 1) for t in TASKS]
     print("| planar, global scan (--path convex) | " + " | ".join(f"{v:.2f}" for v in row) + " | convex |")
 
 

@@ -211,6 +211,16 @@ def test_cache_reuses_and_rebuilds(maps, cache_dir, tmp_path):
     assert built == [1]
 
 
+def test_a_cache_that_cannot_be_written_is_a_note(maps, tmp_path, capsys):
+    blocked = tmp_path / "blocked"
+    blocked.write_text("a file where the cache folder would be")
+    notes = []
+    got, _, seconds = cached_maps(model_path("posterior"), motion_path("posterior"), lambda: maps["posterior"],
+                                  blocked, on_note=notes.append)
+    assert got is maps["posterior"] and seconds is not None
+    assert len(notes) == 1 and "not cached" in notes[0] and blocked.read_text().startswith("a file")
+
+
 # ------------------------------------------------------------------ the command line
 
 def test_recruit_writes_the_columns_and_figures(maps, cache_dir, tmp_path, capsys):
@@ -268,7 +278,8 @@ def _motion(tmp_path, rows=None, columns=None, nan=False):
 
 @pytest.mark.parametrize("case, field", [("one frame", "--motion"), ("nan", "--motion"), ("columns", "--motion"),
                                          ("osim", "--osim"), ("task", "--task"), ("no body weight", "--body-weight"),
-                                         ("both", "--task")])
+                                         ("both", "--task"), ("negative body weight", "--body-weight"),
+                                         ("no reserves", "--reserve-weight")])
 def test_bad_input_is_one_line(tmp_path, capsys, case, field):
     argv = ["recruit", "--model", "thoracoscapular", "--cache", str(tmp_path / "cache"), "--out", str(tmp_path / "o")]
     osim_file = str(model_path("posterior"))
@@ -287,6 +298,10 @@ def test_bad_input_is_one_line(tmp_path, capsys, case, field):
         argv += ["--task", "sideways"]
     elif case == "no body weight":
         argv += ["--osim", osim_file, "--motion", str(motion_path("posterior"))]
+    elif case == "negative body weight":
+        argv += ["--task", "lateral", "--body-weight", "-80"]
+    elif case == "no reserves":
+        argv += ["--task", "lateral", "--reserve-weight", "none"]
     else:
         argv += ["--task", "lateral", "--osim", osim_file]
     assert main(argv) == 2

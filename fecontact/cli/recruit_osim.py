@@ -78,7 +78,7 @@ def motion_maps(model, motion, cache, rebuild: bool):
 
     opensim_package()
     return cached_maps(model, motion, lambda: build_maps(model, motion, on_frame=_progress(Path(motion).stem)),
-                       cache_dir=cache, rebuild=rebuild)
+                       cache_dir=cache, rebuild=rebuild, on_note=lambda text: print(f"note: {text}", file=sys.stderr))
 
 
 def versions() -> dict:
@@ -100,6 +100,9 @@ def run(args, st: Stability) -> int:
     from ..studies.osim_stability import solve_path, thoracoscapular_stability
 
     model, motion, task, bw, rule = _inputs(args)
+    if st.reserve_weight is None:
+        raise InputError("--reserve-weight", "an OpenSim model needs its reserves (the closed chain cannot follow "
+                         "the measured accelerations without them): give a weight > 0")
     if not (np.isfinite(bw) and bw > 0):
         raise InputError("--body-weight", f"{bw:g} N not allowed: a body weight > 0 N")
     if task is not None:

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError, OutputError
+from ..errors import InputError
 from ..osim.linear_maps import MAPS_VERSION, MotionMaps
 
 SUBFOLDER = "opensim-maps"
@@ -41,15 +41,18 @@ def cache_file(cache_dir, model_path, motion_path, method: str) -> Path:
     return Path(cache_dir) / SUBFOLDER / f"{Path(motion_path).stem}-{key}.npz"
 
 
-def _save(path: Path, maps: MotionMaps) -> None:
+def _save(path: Path, maps: MotionMaps) -> str | None:
+    """Write the maps atomically; why they could not be cached, or None."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
         arrays: dict = maps.to_arrays()
         np.savez(tmp, **arrays)
         os.replace(tmp, path)
     except OSError as err:
-        raise OutputError(path.parent, f"the maps cannot be cached ({err.strerror or err}); use --cache DIR") from None
+        tmp.unlink(missing_ok=True) if tmp.parent.is_dir() else None
+        return f"{path.parent}: the maps were not cached ({err.strerror or err}); --cache DIR names another folder"
+    return None
 
 
 def _load(path: Path) -> MotionMaps | None:
@@ -61,9 +64,11 @@ def _load(path: Path) -> MotionMaps | None:
 
 
 def cached_maps(model_path, motion_path, build: Callable[[], MotionMaps], cache_dir=None, method: str = "unit-paths",
-                rebuild: bool = False) -> tuple[MotionMaps, Path, float | None]:
+                rebuild: bool = False, on_note: Callable[[str], None] | None = None
+                ) -> tuple[MotionMaps, Path, float | None]:
     """The maps from the cache, or built (and cached). Returns (maps, file, seconds the
-    build took, or None if they came from the cache)."""
+    build took, or None if they came from the cache). A cache that cannot be written is not
+    an error: the maps are used, and ``on_note`` hears why they were not kept."""
     path = cache_file(cache_dir or default_cache_dir(), model_path, motion_path, method)
     if not rebuild and path.is_file():
         maps = _load(path)
@@ -72,5 +77,7 @@ def cached_maps(model_path, motion_path, build: Callable[[], MotionMaps], cache_
     t0 = time.perf_counter()
     maps = build()
     built = time.perf_counter() - t0
-    _save(path, maps)
+    note = _save(path, maps)
+    if note and on_note:
+        on_note(note)
     return maps, path, built
