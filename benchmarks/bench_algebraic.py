@@ -10,18 +10,9 @@ import tempfile
 import time
 
 import numpy as np
+from timing import best_of
 
 from fecontact import ShoulderParameters, solve_algebraic
-
-
-def best_of(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
-
 
 p = ShoulderParameters()
 print("angles      best time (s)   angles per second")

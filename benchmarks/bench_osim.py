@@ -14,6 +14,7 @@ import argparse
 import time
 
 import numpy as np
+from timing import best_of
 
 from fecontact.osim.linear_maps import build_maps
 from fecontact.osim.tasks import RESERVE_RULE, TASKS, model_path, motion_path
@@ -25,13 +26,6 @@ from fecontact.studies.osim_stability import solve_path, thoracoscapular_stabili
 OVERRIDE_SAMPLE = np.arange(0, 170, 10)
 
 
-def best(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def main():
@@ -59,11 +53,12 @@ def main():
     print("| --- |" + " --- |" * (len(TASKS) + 1))
     for name in FORMULATIONS:
         st = thoracoscapular_stability(Stability(name))
-        row = [best(lambda t=t, st=st: recruit(maps[t], st, BODY_WEIGHT_N, RESERVE_RULE, path=solve_path(st)),
+        row = [best_of(lambda t=t, st=st: recruit(maps[t], st, BODY_WEIGHT_N, RESERVE_RULE, path=solve_path(st)),
                     args.repeat) for t in TASKS]
         print(f"| {name} | " + " | ".join(f"{v:.2f}" for v in row) + f" | {solve_path(st)} |")
     st = Stability("planar")
-    row = [best(lambda t=t, st=st: recruit(maps[t], st, BODY_WEIGHT_N, RESERVE_RULE, path="convex"), 1) for t in TASKS]
+    row = [best_of(lambda t=t, st=st: recruit(maps[t], st, BODY_WEIGHT_N, RESERVE_RULE, path="convex"), 1)
+           for t in TASKS]
     print("| planar, global scan (--path convex) | " + " | ".join(f"{v:.2f}" for v in row) + " | convex |")
 
 

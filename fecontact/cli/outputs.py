@@ -94,32 +94,49 @@ def _frame_key(label: str) -> str:
 def save_stability_study(out: Path, res: StudyResult) -> None:
     """Summary table and report, per-frame tables and figures of the stability study."""
     from ..io.reports import stability_markdown
-    from ..plotting.stability import plot_directions, plot_errors, plot_magnitudes, plot_sensitivity
+    from ..plotting.stability import plot_errors, plot_magnitudes
     from ..stability.formulations import Stability
     from ..studies.stability_study import SUMMARY_COLUMNS
 
     t0 = time.perf_counter()
     rows, tables, meas_all = res.parts["rows"], res.parts["tables"], res.parts["measured"]
-    tasks, bw = res.meta["tasks"], res.meta["body_weight_N"]
+    bw = res.meta["body_weight_N"]
     write_table(out / "stability_summary.csv", res.columns, SUMMARY_COLUMNS)
     d_mm = Stability().glenoid_distance_mm
-    for task in tasks:
+    _frames_and_directions(out, res, d_mm, "")
+    plot_magnitudes(tables, meas_all, out / "magnitude.png", bw)
+    plot_errors(rows, out / "errors.png")
+    _sensitivity_report_meta(out, res, d_mm, stability_markdown(rows), t0)
+
+
+def _frames_and_directions(out: Path, res: StudyResult, d_mm: float, model: str) -> None:
+    """Per task: the frame table (measured and every run's %BW and direction on the glenoid
+    plane) and the direction figure."""
+    from ..plotting.stability import body_weights, plot_directions
+
+    tables, meas_all, bw = res.parts["tables"], res.parts["measured"], res.meta["body_weight_N"]
+    for task in res.meta["tasks"]:
         meas = meas_all[task]
         frames = {"time_s": meas.t, "measured_BW_pct": 100 * meas.magnitude / bw,
                   "measured_si": meas.direction[:, 0], "measured_ap": meas.direction[:, 1]}
         for label, t in tables[task].items():
             key = _frame_key(label)
-            frames[f"{key}_BW_pct"] = 100 * t["R_BW"]
+            frames[f"{key}_BW_pct"] = 100 * body_weights(t)
             frames[f"{key}_si"], frames[f"{key}_ap"] = t["direction_si"], t["direction_ap"]
         write_table(out / f"frames_{task}.csv", frames, list(frames))
         plot_directions(tables[task], meas, out / f"direction_{task}.png",
-                        f"{task} raise: GH force direction on the glenoid plane", d_mm)
-    plot_magnitudes(tables, meas_all, out / "magnitude.png", bw)
-    plot_errors(rows, out / "errors.png")
+                        f"{model}{task} raise: GH force direction on the glenoid plane", d_mm)
+
+
+def _sensitivity_report_meta(out: Path, res: StudyResult, d_mm: float, markdown: str, t0: float) -> None:
+    """The sensitivity figure (first task), the markdown report and the study's JSON."""
+    from ..plotting.stability import plot_sensitivity
+
+    tasks, bw = res.meta["tasks"], res.meta["body_weight_N"]
     if res.meta["sensitivity"]:
-        plot_sensitivity(tables[tasks[0]], meas_all[tasks[0]], out / "sensitivity.png",
+        plot_sensitivity(res.parts["tables"][tasks[0]], res.parts["measured"][tasks[0]], out / "sensitivity.png",
                          f"sensitivity, {tasks[0]} raise", bw, d_mm)
-    (out / "stability_summary.md").write_text(stability_markdown(rows))
+    (out / "stability_summary.md").write_text(markdown)
     write_json(out / "stability.json", dict(res.meta, version=__version__,
                                             wall_s=res.timings["solve"] + time.perf_counter() - t0))
 
@@ -136,32 +153,16 @@ def save_osim_stability_study(out: Path, res: StudyResult, distance_mm: float) -
     """Summary table and report, per-frame tables, Fig. 3 and the direction figures of the
     thoracoscapular stability study."""
     from ..io.reports import osim_stability_markdown
-    from ..plotting.stability import plot_directions, plot_figure3, plot_sensitivity
+    from ..plotting.stability import plot_figure3
     from ..studies.osim_stability import OSIM_COLUMNS
 
     t0 = time.perf_counter()
-    rows, tables, meas_all = res.parts["rows"], res.parts["tables"], res.parts["measured"]
-    tasks, bw = res.meta["tasks"], res.meta["body_weight_N"]
+    rows = res.parts["rows"]
     write_table(out / "stability_summary.csv", res.columns, OSIM_COLUMNS)
-    for task in tasks:
-        meas = meas_all[task]
-        frames = {"time_s": meas.t, "measured_BW_pct": 100 * meas.magnitude / bw,
-                  "measured_si": meas.direction[:, 0], "measured_ap": meas.direction[:, 1]}
-        for label, t in tables[task].items():
-            key = _frame_key(label)
-            frames[f"{key}_BW_pct"] = 100 * t["F_GH_BW"]
-            frames[f"{key}_si"], frames[f"{key}_ap"] = t["direction_si"], t["direction_ap"]
-        write_table(out / f"frames_{task}.csv", frames, list(frames))
-        plot_directions(tables[task], meas, out / f"direction_{task}.png",
-                        f"thoracoscapular model, {task} raise: GH force direction on the glenoid plane", distance_mm)
-    plot_figure3(tables, meas_all, rows, out / "figure3.png", bw,
+    _frames_and_directions(out, res, distance_mm, "thoracoscapular model, ")
+    plot_figure3(res.parts["tables"], res.parts["measured"], rows, out / "figure3.png", res.meta["body_weight_N"],
                  "thoracoscapular model: GH force against in vivo (Hasan et al. 2025 Fig. 3)")
-    if res.meta["sensitivity"]:
-        plot_sensitivity(tables[tasks[0]], meas_all[tasks[0]], out / "sensitivity.png",
-                         f"sensitivity, {tasks[0]} raise", bw, distance_mm)
-    (out / "stability_summary.md").write_text(osim_stability_markdown(rows))
-    write_json(out / "stability.json", dict(res.meta, version=__version__,
-                                            wall_s=res.timings["solve"] + time.perf_counter() - t0))
+    _sensitivity_report_meta(out, res, distance_mm, osim_stability_markdown(rows), t0)
 
 
 def best_rows(rows, tasks) -> dict:
