@@ -279,7 +279,7 @@ def _motion(tmp_path, rows=None, columns=None, nan=False):
 @pytest.mark.parametrize("case, field", [("one frame", "--motion"), ("nan", "--motion"), ("columns", "--motion"),
                                          ("osim", "--osim"), ("task", "--task"), ("no body weight", "--body-weight"),
                                          ("both", "--task"), ("negative body weight", "--body-weight"),
-                                         ("no reserves", "--reserve-weight")])
+                                         ("no reserves", "--reserve-weight"), ("convex curve", "--path")])
 def test_bad_input_is_one_line(tmp_path, capsys, case, field):
     argv = ["recruit", "--model", "thoracoscapular", "--cache", str(tmp_path / "cache"), "--out", str(tmp_path / "o")]
     osim_file = str(model_path("posterior"))
@@ -302,6 +302,8 @@ def test_bad_input_is_one_line(tmp_path, capsys, case, field):
         argv += ["--task", "lateral", "--body-weight", "-80"]
     elif case == "no reserves":
         argv += ["--task", "lateral", "--reserve-weight", "none"]
+    elif case == "convex curve":
+        argv += ["--task", "lateral", "--stability", "curve", "--path", "convex"]
     else:
         argv += ["--task", "lateral", "--osim", osim_file]
     assert main(argv) == 2
