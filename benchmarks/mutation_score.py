@@ -29,6 +29,7 @@ STABILITY = ["tests/test_stability.py", "tests/test_orthoload.py"]
 THREE_D = ["tests/test_recruitment3d.py"]
 
 CABLE = ["tests/test_wrapping_cable.py", "tests/test_verification.py"]
+OSIM = ["tests/test_osim.py"]
 
 # (name, file, the line as it is, the mutant, tests)
 MUTANTS = [
@@ -124,6 +125,21 @@ MUTANTS = [
      "line.ps = np.concatenate([-e, e])", "line.ps = np.concatenate([e, -e])", KERNEL + BS),
     ("moment weight in the convergence test", "fecontact/shoulder2d/fe_model.py",
      "w[self.humerus[2]] = 1.0 / MOMENT_LENGTH_MM", "w[self.humerus[2]] = 1.0e-6", BS),
+    ("osim: deactivation at the activation time constant", "fecontact/osim/recruitment.py",
+     "lower = np.maximum(a - a * k * dt / DEACTIVATION_TIME_S, 0.0)",
+     "lower = np.maximum(a - a * k * dt / ACTIVATION_TIME_S, 0.0)", OSIM),
+    ("osim: rank tolerance drops reachable directions", "fecontact/osim/recruitment.py",
+     "RANK_RTOL = 1e-9", "RANK_RTOL = 1e-3", OSIM),
+    ("osim: superior and anterior swapped", "fecontact/osim/glenoid.py",
+     "return np.stack([-z, -y, x], axis=-2)", "return np.stack([-y, -z, x], axis=-2)", OSIM),
+    ("osim: the published reserve weights by joint", "fecontact/osim/recruitment.py",
+     "joints = list(maps.coordinate_joints[:len(maps.reserves)])",
+     "joints = [by_coord.get(c, \"\") for c in maps.reserve_coordinates]", OSIM),
+    ("osim: motion filtered at 6 Hz", "fecontact/osim/motion.py", "CUTOFF_HZ = 3.0", "CUTOFF_HZ = 6.0", OSIM),
+    ("osim: baseline without passive forces", "fecontact/osim/linear_maps.py",
+     "        self._muscle_forces(pf)\n", "        self._muscle_forces(0 * pf)\n", OSIM),
+    ("osim: curve cavity through the glenoid centre", "fecontact/osim/tasks.py",
+     '"cavity_centre_mm": 90.0', '"cavity_centre_mm": 100.0', OSIM),
 ]
 
 
