@@ -221,6 +221,33 @@ def test_a_cache_that_cannot_be_written_is_a_note(maps, tmp_path, capsys):
     assert len(notes) == 1 and "not cached" in notes[0] and blocked.read_text().startswith("a file")
 
 
+def test_uncertainty_adapter_on_the_thoracoscapular_model(maps):
+    """The penalty weight u of the planar penalty on the posterior raise: u = 3 is the
+    paper's 59.1 %BW, and a larger u (a more central force) costs more co-contraction."""
+    from fecontact.studies.uncertainty.adapters import adapter
+
+    model = adapter("thoracoscapular", formulation="planar", task="posterior", maps=maps["posterior"])
+    rmse = []
+    for u in (1.0, 3.0, 10.0):
+        out = model.evaluate({"stability": {"formulation": "planar", "u": u, "scale": 1.0}})
+        assert out.converged and out.scalars["solved_fraction"] == 1.0
+        rmse.append(out.scalars["rmse_BW_pct"])
+    assert rmse[1] == pytest.approx(PUBLISHED_RMSE_BW_PCT["posterior"]["planar"], abs=0.5)
+    assert rmse[0] < rmse[1] < rmse[2]
+
+
+def test_uncertainty_study_cli(maps, cache_dir, tmp_path, capsys):
+    ranges = tmp_path / "r.toml"
+    ranges.write_text('"stability.scale" = [0.5, 2.0]\n')
+    out = tmp_path / "u"
+    assert main(["study", "uncertainty", "--model", "thoracoscapular", "--formulation", "circle", "--task",
+                 "posterior", "--ranges", str(ranges), "--method", "mc", "--samples", "4", "--workers", "1",
+                 "--cache", str(cache_dir), "--out", str(out)]) == 0
+    definition = json.loads((out / "study.json").read_text())
+    assert definition["model"] == "thoracoscapular-circle" and definition["maps"].endswith(".npz")
+    assert len(list((out / "samples").glob("*.parquet"))) == 4
+
+
 # ------------------------------------------------------------------ the command line
 
 def test_recruit_writes_the_columns_and_figures(maps, cache_dir, tmp_path, capsys):

@@ -18,7 +18,8 @@ from . import options
 
 def add_arguments(st) -> None:
     st.add_argument("--model", default=None, help="uncertainty: ac (default), bs, algebraic, stability "
-                    "(a formulation against the in vivo force) or ishigami (the check of the indices); stability: 3d "
+                    "(a formulation against the in vivo force), thoracoscapular (the same on the OpenSim model) or "
+                    "ishigami (the check of the indices); stability: 3d "
                     "(default, the six-muscle model) or thoracoscapular (the OpenSim model of Hasan et al. 2025; "
                     "needs the extra opensim)")
     st.add_argument("--ranges", metavar="FILE.toml", help="uncertainty: the inputs' ranges (see --example-ranges)")
@@ -34,8 +35,10 @@ def add_arguments(st) -> None:
     st.add_argument("--resume", action="store_true", help="uncertainty: continue the study in --out, "
                     "skipping the samples already stored")
     st.add_argument("--example-ranges", action="store_true", help="uncertainty: print a commented ranges file")
-    st.add_argument("--formulation", default="circle", help="uncertainty, --model stability: the formulation")
-    st.add_argument("--task", default="lateral", help="uncertainty, --model stability: the Orthoload task")
+    st.add_argument("--formulation", default="circle", help="uncertainty, --model stability or thoracoscapular: the "
+                    "formulation")
+    st.add_argument("--task", default="lateral", help="uncertainty, --model stability or thoracoscapular: the "
+                    "Orthoload task")
 
 
 def run(args) -> int:
@@ -69,8 +72,15 @@ def prepare(args) -> dict:
     if args.workers is not None and not 1 <= args.workers <= 1024:
         raise InputError("--workers", f"{args.workers} is outside the allowed range [1, 1024]")
     angles = sweep_angles(args.start, args.stop, args.step)
+    maps, maps_file = None, None
+    if args.model == "thoracoscapular":
+        from ..osim.tasks import model_path, motion_path
+        from .recruit_osim import motion_maps
+
+        model_file, motion_file = model_path(args.task), motion_path(args.task)  # the task is checked here
+        maps, maps_file, _ = motion_maps(model_file, motion_file, args.cache, False)
     model = adapter(args.model or "ac", angles, options.shoulder_parameters(args), options.fe_parameters(args),
-                    args.formulation, args.task)
+                    args.formulation, args.task, maps)
     base = model.base()
     if args.ranges:
         data, source = read_toml(args.ranges, "--ranges"), str(args.ranges)
@@ -85,6 +95,8 @@ def prepare(args) -> dict:
     definition = {"model": model.name, "method": args.method, "samples": args.samples, "seed": args.seed,
                   "ranges": data, "angles_deg": [float(a) for a in angles] if model.per_angle else [],
                   "base_sha256": hashlib.sha256(json.dumps(base, sort_keys=True).encode()).hexdigest()}
+    if maps_file is not None:
+        definition["maps"] = maps_file.name                # named by the model's and motion's SHA-256
     if args.resume:
         check_resumable(args.out, definition)
     else:

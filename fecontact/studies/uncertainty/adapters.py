@@ -178,15 +178,47 @@ class StabilityRecruitment:
                             solved == 1.0, "" if solved == 1.0 else f"{row['frames'] - row['solved']} frames unsolved")
 
 
-MODELS = ("ac", "bs", "algebraic", "ishigami", "stability")
+class ThoracoscapularStability(StabilityRecruitment):
+    """A stability formulation on the OpenSim thoracoscapular model (SI units inside), solved
+    from the task's maps (``fecontact.osim.linear_maps``; the adapter carries them to the
+    workers, so OpenSim is needed only where the maps are built), against the in vivo force:
+    the same paths and outputs as ``StabilityRecruitment``, the direction as an angle."""
+
+    scalars = ("rmse_BW_pct", "peak_BW_pct", "direction_error_deg", "solved_fraction")
+
+    def __init__(self, maps, formulation: str = "circle", task: str = "lateral"):
+        super().__init__(formulation, task)
+        self.name, self.maps = f"thoracoscapular-{formulation}", maps
+
+    def evaluate(self, mapping: dict) -> SampleOutput:
+        from ...osim.tasks import RESERVE_RULE
+        from ...shoulder3d.orthoload import BODY_WEIGHT_N, measured
+        from ..osim_recruit import recruit
+        from ..osim_stability import in_vivo, solve_path, thoracoscapular_stability
+
+        st = thoracoscapular_stability(self.build(mapping))
+        table = recruit(self.maps, st, BODY_WEIGHT_N, RESERVE_RULE, path=solve_path(st)).table()
+        row = in_vivo(table, measured(self.task, self.maps.t), BODY_WEIGHT_N)
+        solved = row["solved"] / max(row["frames"], 1)
+        return SampleOutput({}, {"rmse_BW_pct": row["rmse_BW_pct"], "peak_BW_pct": row["peak_BW_pct"],
+                                 "direction_error_deg": row["direction_error_deg"], "solved_fraction": solved},
+                            solved == 1.0, "" if solved == 1.0 else f"{row['frames'] - row['solved']} frames unsolved")
 
 
-def adapter(model: str, angles=None, params=None, fe=None, formulation: str = "circle", task: str = "lateral"):
-    """The adapter of ``model`` (one of ``MODELS``)."""
+MODELS = ("ac", "bs", "algebraic", "ishigami", "stability", "thoracoscapular")
+
+
+def adapter(model: str, angles=None, params=None, fe=None, formulation: str = "circle", task: str = "lateral",
+            maps=None):
+    """The adapter of ``model`` (one of ``MODELS``; ``thoracoscapular`` needs the task's ``maps``)."""
     if model in ("ac", "bs", "algebraic"):
         return Shoulder2D(model, angles, params, fe)
     if model == "ishigami":
         return Ishigami()
     if model == "stability":
         return StabilityRecruitment(formulation, task)
+    if model == "thoracoscapular":
+        if maps is None:
+            raise ValueError("the thoracoscapular adapter needs the task's maps")
+        return ThoracoscapularStability(maps, formulation, task)
     raise InputError("--model", f"{model!r} is not one of {', '.join(MODELS)}")
