@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..core.joint_force import glenoid_split
+
 
 def _unit(v):
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
@@ -36,7 +38,5 @@ def head_to_glenoid_m(markers) -> np.ndarray:
 def in_glenoid_frame(force_on_scapula, axes) -> np.ndarray:
     """(..., 3): (compression, superior, anterior) of the force on the scapula (compression
     > 0 pushes the head into the cavity)."""
-    f = np.asarray(force_on_scapula, dtype=float)
-    comp = -np.einsum("...i,...i->...", f, axes[..., 2, :])
-    return np.stack([comp, np.einsum("...i,...i->...", f, axes[..., 0, :]),
-                     np.einsum("...i,...i->...", f, axes[..., 1, :])], axis=-1)
+    comp, shear = glenoid_split(-np.asarray(force_on_scapula, dtype=float), axes)   # the humerus feels -F
+    return np.concatenate([comp[..., None], shear], axis=-1)
