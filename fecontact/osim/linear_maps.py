@@ -23,7 +23,7 @@ Two routes give the same maps (to 1e-13, tested):
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
@@ -96,7 +96,6 @@ class _Realizer:
 
     def __init__(self, model, lay: ModelLayout, method: str):
         osim = self.osim = opensim_package()
-        self.lay, self.method = lay, method
         muscles = model.getMuscles()
         for i in range(muscles.getSize()):
             muscles.get(i).set_ignore_tendon_compliance(True)
@@ -196,8 +195,7 @@ def build_maps(model_path, motion_path, method: str = "unit-paths", frames=None,
     lay = layout(model)
     motion = read_motion(motion_path)
     cols = check_columns(motion.columns, lay)
-    st = coordinate_state(type(motion)(motion.name, motion.t, lay.coordinates, motion.values[:, cols],
-                                       motion.in_degrees), lay.rotational)
+    st = coordinate_state(replace(motion, columns=lay.coordinates, values=motion.values[:, cols]), lay.rotational)
     ks = np.arange(len(st.t)) if frames is None else np.asarray(frames, int)
     if ks.size == 0 or ks.min() < 0 or ks.max() >= len(st.t):
         raise InputError("frames", f"frame indices must lie in 0..{len(st.t) - 1}")
