@@ -97,17 +97,13 @@ def run(args, st: Stability) -> int:
     from ..io.result_folder import ResultFolder
     from ..osim.glenoid import head_to_glenoid_m
     from ..stability.registry import REGISTRY
-    from ..studies.osim_recruit import recruit
+    from ..studies.osim_recruit import check_inputs, recruit
     from ..studies.osim_stability import solve_path, thoracoscapular_stability
 
     model, motion, task, bw, rule = _inputs(args)
     if args.path == "convex" and not REGISTRY[st.name].has_convex(two_d=False):
         raise InputError("--path", f"{st.name} has no convex path on a 3D model; use auto or nonlinear")
-    if st.reserve_weight is None:
-        raise InputError("--reserve-weight", "an OpenSim model needs its reserves (the closed chain cannot follow "
-                         "the measured accelerations without them): give a weight > 0")
-    if not (np.isfinite(bw) and bw > 0):
-        raise InputError("--body-weight", f"{bw:g} N not allowed: a body weight > 0 N")
+    check_inputs(st, bw)
     if task is not None:
         st = thoracoscapular_stability(st)
     options.require_plotting()

@@ -8,6 +8,7 @@ import time
 
 import numpy as np
 
+from ..core.joint_force import shear_ratio
 from ..errors import InputError
 from ..osim.glenoid import glenoid_axes, head_to_glenoid_m, in_glenoid_frame
 from ..osim.linear_maps import MotionMaps
@@ -54,18 +55,26 @@ def _solve_motion(maps: MotionMaps, s: Stability, scales, path: str):
     return frames, np.array(ranks)
 
 
-def recruit(maps: MotionMaps, stability: Stability, body_weight_N: float, reserve_rule: str = "joint",
-            path: str = "auto") -> StudyResult:
-    """Recruitment over the motion of ``maps``. ``stability.reserve_weight``: the weight of
-    the reserves of the glenohumeral and scapulothoracic coordinates (others 1; see
-    ``reserve_weights``). ``table()``: the columns of ``recruit_columns``."""
+def check_inputs(stability: Stability, body_weight_N: float) -> float:
+    """What ``recruit`` refuses, checked before any map is built or solved: no reserves (the
+    closed chain cannot follow the measured accelerations without them), a body weight <= 0.
+    Returns the reserve weight."""
     if stability.reserve_weight is None:
         raise InputError("--reserve-weight", "an OpenSim model needs its reserves (the closed chain cannot follow "
                          "the measured accelerations without them): give a weight > 0")
     if not (np.isfinite(body_weight_N) and body_weight_N > 0):
         raise InputError("--body-weight", f"{body_weight_N:g} N not allowed: a body weight > 0 N")
+    return stability.reserve_weight
+
+
+def recruit(maps: MotionMaps, stability: Stability, body_weight_N: float, reserve_rule: str = "joint",
+            path: str = "auto") -> StudyResult:
+    """Recruitment over the motion of ``maps``. ``stability.reserve_weight``: the weight of
+    the reserves of the glenohumeral and scapulothoracic coordinates (others 1; see
+    ``reserve_weights``). ``table()``: the columns of ``recruit_columns``."""
+    heavy = check_inputs(stability, body_weight_N)
     t0 = time.perf_counter()
-    w = reserve_weights(maps, stability.reserve_weight, reserve_rule)
+    w = reserve_weights(maps, heavy, reserve_rule)
     scales = np.concatenate([np.ones(maps.n_muscles), 1.0 / np.sqrt(w)])
     frames, ranks = _solve_motion(maps, stability, scales, path)
     table = recruit_columns(maps, frames, body_weight_N)
@@ -92,8 +101,8 @@ def recruit_columns(maps: MotionMaps, frames, body_weight_N: float) -> dict[str,
     gl = in_glenoid_frame(force, glenoid_axes(maps.markers))
     acc = np.einsum("nij,nj->ni", maps.acceleration, np.nan_to_num(x)) + maps.acceleration0 - maps.qddot
     mag = np.linalg.norm(force, axis=1)
+    r_sc = shear_ratio(gl[:, 0], gl[:, 1:])
     with np.errstate(invalid="ignore", divide="ignore"):
-        r_sc = np.where(gl[:, 0] > 0, np.hypot(gl[:, 1], gl[:, 2]) / gl[:, 0], np.inf)
         out = {"time_s": maps.t, "F_GH_x_N": force[:, 0], "F_GH_y_N": force[:, 1], "F_GH_z_N": force[:, 2],
                "F_GH_N": mag, "F_GH_BW": mag / body_weight_N, "F_GH_compression_N": gl[:, 0],
                "F_GH_superior_N": gl[:, 1], "F_GH_anterior_N": gl[:, 2], "r_sc": np.where(np.isnan(mag), np.nan, r_sc),

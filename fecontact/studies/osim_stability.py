@@ -11,6 +11,7 @@ import time
 
 import numpy as np
 
+from ..core.joint_force import shear_ratio
 from ..osim.glenoid import glenoid_axes, in_glenoid_frame
 from ..osim.linear_maps import MotionMaps
 from ..osim.recruitment import reserve_weights
@@ -20,7 +21,7 @@ from ..shoulder3d.orthoload import BODY_WEIGHT_N, measured
 from ..stability.formulations import FORMULATIONS, Stability, perimeter_limit
 from ..stability.registry import formulation
 from .osim_recruit import frame_stability, recruit
-from .stability_study import label_of, variants
+from .stability_study import label_of, magnitude_errors, variants
 
 OSIM_COLUMNS = ["task", "formulation", "u", "scale", "frames", "solved", "rmse_BW_pct", "published_rmse_BW_pct",
                 "max_over_BW_pct", "max_under_BW_pct", "peak_BW_pct", "measured_peak_BW_pct", "direction_error_deg",
@@ -44,27 +45,25 @@ def in_vivo(table, meas, body_weight_N: float) -> dict:
     """Agreement with the measured force: magnitude errors in %BW, direction on the glenoid
     plane (RMS angle between the predicted and measured forces in the glenoid frame)."""
     ok = table["success"] > 0
-    err = (100 * (table["F_GH_N"] - meas.magnitude) / body_weight_N)[ok]
     pred = np.column_stack([table["direction_si"], table["direction_ap"], np.ones(len(ok))])[ok]
     ref = np.column_stack([meas.direction, np.ones(len(ok))])[ok]
     cos = np.sum(pred * ref, 1) / np.linalg.norm(pred, axis=1) / np.linalg.norm(ref, axis=1)
-    return {"frames": len(ok), "solved": int(ok.sum()),
-            "rmse_BW_pct": float(np.sqrt(np.mean(err**2))) if err.size else np.nan,
-            "max_over_BW_pct": float(err.max()) if err.size else np.nan,
-            "max_under_BW_pct": float(err.min()) if err.size else np.nan,
-            "peak_BW_pct": float(np.nanmax(100 * table["F_GH_BW"])),
-            "measured_peak_BW_pct": float(100 * meas.magnitude.max() / body_weight_N),
+    return {**magnitude_errors(100 * table["F_GH_BW"], 100 * meas.magnitude / body_weight_N, ok),
             "direction_error_deg": float(np.degrees(np.sqrt(np.mean(np.arccos(np.clip(cos, -1, 1)) ** 2)))),
             "mean_si": float(np.mean(pred[:, 0])), "mean_ap": float(np.mean(pred[:, 1])),
             "measured_mean_si": float(np.mean(ref[:, 0])), "measured_mean_ap": float(np.mean(ref[:, 1]))}
 
 
+def glenoid_force_of(maps: MotionMaps, x) -> np.ndarray:
+    """(n, 3): (compression, superior, anterior) of the GH force that unknowns x (n, nx) give."""
+    return in_glenoid_frame(np.einsum("nij,nj->ni", maps.reaction, x) + maps.reaction0, glenoid_axes(maps.markers))
+
+
 def objective_of(maps: MotionMaps, st: Stability, weights, x) -> np.ndarray:
     """The formulation's objective of unknowns x (n, nx) frame by frame: sum a^2 + sum w c^2
     + its penalty at the r_sc of the force x gives."""
-    force = np.einsum("nij,nj->ni", maps.reaction, x) + maps.reaction0
-    gl = in_glenoid_frame(force, glenoid_axes(maps.markers))
-    r = np.hypot(gl[:, 1], gl[:, 2]) / gl[:, 0]
+    gl = glenoid_force_of(maps, x)
+    r = shear_ratio(gl[:, 0], gl[:, 1:])
     pen = [formulation(st).penalty_of(frame_stability(st, maps.markers[k]), float(r[k])) for k in range(len(r))]
     return np.sum(weights * x**2, axis=1) + np.array(pen)
 
@@ -72,9 +71,8 @@ def objective_of(maps: MotionMaps, st: Stability, weights, x) -> np.ndarray:
 def published_infeasible(maps: MotionMaps, st: Stability, x) -> int:
     """Frames where the published solution leaves the formulation's perimeter (by more than
     1 %) or, for Point, the glenoid axis (by more than 0.01 deg)."""
-    force = np.einsum("nij,nj->ni", maps.reaction, x) + maps.reaction0
-    gl = in_glenoid_frame(force, glenoid_axes(maps.markers))
-    r = np.hypot(gl[:, 1], gl[:, 2]) / gl[:, 0]
+    gl = glenoid_force_of(maps, x)
+    r = shear_ratio(gl[:, 0], gl[:, 1:])
     if st.name == "point":
         return int(np.sum(np.degrees(np.arctan(r)) > 0.01))
     per = formulation(st).perimeter

@@ -34,12 +34,22 @@ SUMMARY_COLUMNS = ["task", "formulation", "u", "scale", "frames", "solved", "rms
                    "ms_per_frame", "task_s"]
 
 
+def magnitude_errors(pred_pct, ref_pct, ok) -> dict:
+    """The GH force magnitude (%BW) against the measured one: frames, solved frames, RMSE and
+    the largest over- and underestimation over the solved frames, and both peaks."""
+    err = (pred_pct - ref_pct)[ok]
+    return {"frames": len(pred_pct), "solved": int(ok.sum()),
+            "rmse_BW_pct": float(np.sqrt(np.mean(err**2))) if err.size else np.nan,
+            "max_over_BW_pct": float(err.max()) if err.size else np.nan,
+            "max_under_BW_pct": float(err.min()) if err.size else np.nan,
+            "peak_BW_pct": float(np.nanmax(pred_pct)), "measured_peak_BW_pct": float(ref_pct.max())}
+
+
 def compare(table: dict, meas, stability: Stability, body_weight_N: float) -> dict:
     """Agreement of one run with the measured force (frames where both exist)."""
     ok = table["success"] > 0
     pred = 100 * table["R_BW"]
     ref = 100 * meas.magnitude / body_weight_N
-    err = (pred - ref)[ok]
     d_pred = np.column_stack([table["direction_si"], table["direction_ap"]])
     d_ref = meas.direction
     on = np.zeros(len(pred), dtype=bool)
@@ -47,11 +57,7 @@ def compare(table: dict, meas, stability: Stability, body_weight_N: float) -> di
     if per is not None:
         lim = perimeter_limit(per, np.nan_to_num(d_pred), stability)
         on = np.abs(table["r_sc"] - lim) <= 0.01 * lim
-    return {"frames": len(pred), "solved": int(ok.sum()),
-            "rmse_BW_pct": float(np.sqrt(np.mean(err**2))) if err.size else np.nan,
-            "max_over_BW_pct": float(err.max()) if err.size else np.nan,
-            "max_under_BW_pct": float(err.min()) if err.size else np.nan,
-            "peak_BW_pct": float(np.nanmax(pred)), "measured_peak_BW_pct": float(ref.max()),
+    return {**magnitude_errors(pred, ref, ok),
             "mean_si": float(np.nanmean(d_pred[ok, 0])), "mean_ap": float(np.nanmean(d_pred[ok, 1])),
             "measured_mean_si": float(d_ref[:, 0].mean()), "measured_mean_ap": float(d_ref[:, 1].mean()),
             "direction_rmse": float(np.sqrt(np.nanmean(((d_pred - d_ref)[ok] ** 2).sum(1)))),
