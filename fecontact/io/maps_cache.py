@@ -50,7 +50,8 @@ def _save(path: Path, maps: MotionMaps) -> str | None:
         np.savez(tmp, **arrays)
         os.replace(tmp, path)
     except OSError as err:
-        tmp.unlink(missing_ok=True) if tmp.parent.is_dir() else None
+        if tmp.parent.is_dir():
+            tmp.unlink(missing_ok=True)
         return f"{path.parent}: the maps were not cached ({err.strerror or err}); --cache DIR names another folder"
     return None
 
