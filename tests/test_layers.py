@@ -97,8 +97,9 @@ def test_the_checker_catches_violations(tmp_path):
     assert violations("cli", {"io", "plotting", "studies", "fe"}) == []
 
 
-FORBIDDEN = re.compile(r"seed ?0\d\d|(?<![\"'])\bS[1-5]\b(?![\"'_])|SPEC section|shared/SPEC|\b00[0-2]_[0-9a-f]{16}")
-"""Seed numbers, the spec's S1-S5 labels and sections; a quoted "S1" is the Sobol index."""
+FORBIDDEN = re.compile(r"seed\s*0\d\d|(?<![\"'])\bS[1-5]\b(?![\"'_])|SPEC section|shared/SPEC|\b00[0-2]_[0-9a-f]{16}")
+"""Seed numbers (also across a line break), the spec's S1-S5 labels and sections; a quoted
+"S1" is the Sobol index."""
 
 
 def test_papers_cited_by_author_and_year():

@@ -1,6 +1,6 @@
 """`fecontact study stability`: every stability formulation on the three Orthoload S8R
-raises, compared with the in vivo force (magnitude RMSE and extreme errors in %BW, as seed
-002 Fig. 3d; direction on the glenoid plane, Fig. 4), and the sensitivity runs (penalty
+raises, compared with the in vivo force (magnitude RMSE and extreme errors in %BW, as Hasan
+et al. 2025 Fig. 3d; direction on the glenoid plane, Fig. 4), and the sensitivity runs (penalty
 weight u = 1, 3, 10 for the planar and curve penalties; perimeter scale 0.5, 1, 2 for the
 polynomial, as Hasan et al. 2025 Fig. 6 and Fig. 10)."""
 
