@@ -88,7 +88,7 @@ def test_a_folder_given_as_a_file_is_named_as_one(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, flag", [
-    (["study", "uncertainty", "--model", "ishigami", "--every", "0"], "--every"),
+    (["study", "uncertainty", "--model", "ishigami", "--every", "2"], "--every"),
     (["study", "uncertainty", "--model", "ishigami", "--from", "30"], "--from"),
     (["study", "uncertainty", "--model", "thoracoscapular", "--step", "5"], "--step"),
     (["study", "uncertainty", "--model", "ishigami", "--task", "anterior"], "--task"),

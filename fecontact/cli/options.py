@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 
+from ..core import checks
 from ..core.muscles import MUSCLES, REFERENCE_MUSCLE
 from ..core.text_files import is_number
 from ..errors import InputError, OutputError
@@ -32,6 +33,35 @@ class Parser(argparse.ArgumentParser):
 
     def error(self, message):
         raise InputError(self.prog, message)
+
+
+def whole_number(low: int, high: int):
+    """The ``type`` of an integer option: its text an integer literal in [low, high]
+    (``core.checks.integer``, the check of every integer parameter); ``2.5`` or ``1e3`` is
+    refused, naming the range, not cut.
+
+    Parameters
+    ----------
+    low, high : int
+        The allowed range, ends included.
+
+    Returns
+    -------
+    callable
+        ``parse(text) -> int``, raising ``argparse.ArgumentTypeError`` (argparse names the flag).
+    """
+    def parse(text: str) -> int:
+        value: int | str
+        try:
+            value = int(text)
+        except ValueError:
+            value = text                          # not an integer literal: refused below, with the range
+        try:
+            return checks.integer("", value, low=low, high=high)
+        except InputError as err:
+            raise argparse.ArgumentTypeError(err.problem) from None
+    parse.__name__ = "whole number"
+    return parse
 
 
 def ratio(text: str) -> tuple[str, float]:

@@ -42,7 +42,8 @@ def add(sub) -> None:
     st.add_argument("--no-sensitivity", action="store_true", help="stability: skip the u and scale runs")
     st.add_argument("--cache", default=None, metavar="DIR", help="stability, thoracoscapular: folder of the cached "
                     "OpenSim maps (default $FECONTACT_CACHE or ~/.cache/fecontact)")
-    st.add_argument("--every", type=int, default=1, metavar="N", help="stability: every N-th frame (default 1)")
+    st.add_argument("--every", type=options.whole_number(1, MAX_EVERY), default=1, metavar="N",
+                    help=f"stability: every N-th frame, 1 to {MAX_EVERY} (default 1)")
     st.add_argument("--formulations", default=",".join(FORMULATIONS), metavar="A,B",
                     help="coupling: formulations (default all)")
     uncertainty.add_arguments(st)
@@ -148,8 +149,6 @@ def _stability(args) -> int:
     from ..studies.stability_study import run_study
 
     tasks = options.name_list("--tasks", args.tasks, TASKS)
-    if not 1 <= args.every <= MAX_EVERY:
-        raise InputError("--every", f"{args.every} is outside the allowed range [1, {MAX_EVERY}]")
     subject = subject_parameters(options.shoulder3d_parameters(args))
     options.require_plotting()
 

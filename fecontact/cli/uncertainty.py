@@ -18,10 +18,20 @@ from ..io.sample_store import STUDY_FILE, check_resumable
 from ..studies.uncertainty.runner import stop
 from . import options
 
+MAX_WORKERS = 1024
+"""--workers: processes of one machine's local cluster (a larger cluster: --scheduler)."""
+
 
 def add_arguments(st) -> None:
     from ..studies.uncertainty.adapters import MODELS, adapter
-    from ..studies.uncertainty.design import DEFAULT_METHOD, DEFAULT_SAMPLES, DEFAULT_SEED, METHODS
+    from ..studies.uncertainty.design import (
+        DEFAULT_METHOD,
+        DEFAULT_SAMPLES,
+        DEFAULT_SEED,
+        MAX_SAMPLES,
+        MAX_SEED,
+        METHODS,
+    )
 
     formulation, task = options.default_of(adapter, "formulation"), options.default_of(adapter, "task")
     st.add_argument("--model", default=None, help=f"uncertainty: {', '.join(MODELS)}; ac (default), bs, algebraic, "
@@ -33,13 +43,14 @@ def add_arguments(st) -> None:
     st.add_argument("--ranges", metavar="FILE.toml", help="uncertainty: the inputs' ranges (see --example-ranges)")
     st.add_argument("--method", default=DEFAULT_METHOD, help=f"uncertainty: {', '.join(METHODS)} "
                     f"(default {DEFAULT_METHOD})")
-    st.add_argument("--samples", type=int, default=DEFAULT_SAMPLES, metavar="N",
+    st.add_argument("--samples", type=options.whole_number(2, MAX_SAMPLES), default=DEFAULT_SAMPLES, metavar="N",
                     help="uncertainty: base samples (Sobol: a power of 2, N (inputs + 2) runs; Morris: "
                     f"trajectories; mc: runs); default {DEFAULT_SAMPLES}")
-    st.add_argument("--seed", type=int, default=DEFAULT_SEED, help=f"uncertainty: the sampling seed (default "
-                    f"{DEFAULT_SEED})")
-    st.add_argument("--workers", type=int, default=None, metavar="K",
-                    help="uncertainty: processes of the local Dask cluster (default: the machine's cores)")
+    st.add_argument("--seed", type=options.whole_number(0, MAX_SEED), default=DEFAULT_SEED,
+                    help=f"uncertainty: the sampling seed, 0 to {MAX_SEED} (default {DEFAULT_SEED})")
+    st.add_argument("--workers", type=options.whole_number(1, MAX_WORKERS), default=None, metavar="K",
+                    help=f"uncertainty: processes of the local Dask cluster, 1 to {MAX_WORKERS} (default: the "
+                    "machine's cores)")
     st.add_argument("--scheduler", metavar="ADDRESS", help="uncertainty: run on an existing Dask cluster, "
                     "e.g. tcp://host:8786")
     st.add_argument("--resume", action="store_true", help="uncertainty: continue the study in --out, "
@@ -105,8 +116,6 @@ def prepare(args) -> dict:
     from ..studies.uncertainty.adapters import ThoracoscapularStability, adapter
     from ..studies.uncertainty.ranges import check_ranges, parse_ranges, problem
 
-    if args.workers is not None and not 1 <= args.workers <= 1024:
-        raise InputError("--workers", f"{args.workers} is outside the allowed range [1, 1024]")
     design.check_design(args.method, args.samples, args.seed)     # before a model (or its maps) is built
     angles = sweep_angles(args.start, args.stop, args.step)
     maps, maps_file = None, None

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 import os
-from numbers import Real
+from numbers import Integral, Real
 
 from ..errors import InputError
 
@@ -46,16 +46,18 @@ def number(field: str, value, *, low=-math.inf, high=math.inf, low_open=False,
 
 
 def integer(field: str, value, *, low: int, high: int) -> int:
-    """A whole number in [low, high] (a float with a fractional part is refused, not cut).
+    """A whole number in [low, high]: a float with a fractional part (``2.5`` in a TOML
+    file) is refused, never cut; a whole float (``4.0``) is taken as the integer it is.
 
     Parameters
     ----------
     field : str
         The field's dotted name, for the error.
     value : object
-        The value to check.
+        The value to check (an int, a float, a numpy scalar; not a bool or a string).
     low, high : int
-        The interval's ends, included.
+        The interval's ends, included (every integer field has both: an upper end is part
+        of what is allowed).
 
     Returns
     -------
@@ -65,13 +67,19 @@ def integer(field: str, value, *, low: int, high: int) -> int:
     Raises
     ------
     InputError
-        Naming the field and what is allowed.
+        Naming the field and the allowed range.
     """
-    v = float(value) if isinstance(value, Real) and not isinstance(value, bool) else math.nan
-    if not math.isfinite(v) or v != round(v):
-        raise InputError(field, f"expected a whole number in [{low}, {high}], got {value!r}")
-    number(field, v, low=low, high=high)
-    return int(v)
+    allowed = f"[{low}, {high}]"
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise InputError(field, f"expected a whole number in {allowed}, got {value!r}")
+    if not isinstance(value, Integral):
+        v = float(value)
+        if not math.isfinite(v) or v != round(v):
+            raise InputError(field, f"{value!r} is not a whole number; allowed: a whole number in {allowed}")
+        value = int(v)
+    if not low <= value <= high:                # an int compared as an int: 10**400 does not overflow
+        raise InputError(field, f"{value} is outside the allowed range {allowed}")
+    return int(value)
 
 
 COORDINATE_LIMIT_MM = 1000.0
@@ -294,7 +302,8 @@ def frozen_numbers(obj, spec: dict, integers=()) -> None:
     spec : dict
         Field name -> keywords of ``number`` (``low``, ``high``, ``low_open``, ``high_open``).
     integers : sequence of str
-        The fields stored as int.
+        The fields that are whole numbers (checked by :func:`integer` against ``low`` and
+        ``high`` of their ``spec``, both required: a fractional value is refused, not cut).
 
     Raises
     ------
@@ -302,5 +311,6 @@ def frozen_numbers(obj, spec: dict, integers=()) -> None:
         Naming the first field out of its range.
     """
     for name, kw in spec.items():
-        v = number(name, getattr(obj, name), **kw)
-        object.__setattr__(obj, name, int(v) if name in integers else v)
+        value = getattr(obj, name)
+        v = integer(name, value, low=kw["low"], high=kw["high"]) if name in integers else number(name, value, **kw)
+        object.__setattr__(obj, name, v)

@@ -81,7 +81,8 @@ class Muscle2D:
                     raise InputError(f"{f}.{label}", f"{list(p)} lies {dist:.3g} mm from the head "
                                      f"centre, inside the wrap circle of radius {radius:g} mm: "
                                      "the muscle cannot wrap (it must lie outside the circle)")
-        sense = checks.choice(f"{f}.wrap_sense", self.wrap_sense, (1, -1))
+        sense = checks.choice(f"{f}.wrap_sense", checks.integer(f"{f}.wrap_sense", self.wrap_sense, low=-1, high=1),
+                              (1, -1))
         return Muscle2D(origin, insertion, ratio, radius, sense)
 
 

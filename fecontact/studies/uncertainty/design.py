@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 
+from ...core import checks
 from ...errors import InputError
 
 METHODS = ("sobol", "morris", "mc")
@@ -53,7 +54,7 @@ def samples(method: str, problem: dict, n: int, seed: int) -> np.ndarray:
     InputError
         From ``check_design``.
     """
-    check_design(method, n, seed)
+    n, seed = check_design(method, n, seed)
     if method == "sobol":
         from SALib.sample import sobol
 
@@ -66,7 +67,7 @@ def samples(method: str, problem: dict, n: int, seed: int) -> np.ndarray:
     return _from_unit(problem, rng.uniform(size=(n, problem["num_vars"])))
 
 
-def check_design(method: str, n: int, seed: int) -> None:
+def check_design(method: str, n: int, seed: int) -> tuple[int, int]:
     """The method, the number of samples and the seed, checked before any model is built.
 
     Parameters
@@ -74,9 +75,15 @@ def check_design(method: str, n: int, seed: int) -> None:
     method : str
         Must be one of ``METHODS``.
     n : int
-        The number of samples, 2 to ``MAX_SAMPLES``; a power of 2 for ``'sobol'``.
+        The number of samples, a whole number from 2 to ``MAX_SAMPLES``; a power of 2 for
+        ``'sobol'``.
     seed : int
-        The seed, 0 to ``MAX_SEED``.
+        The seed, a whole number from 0 to ``MAX_SEED``.
+
+    Returns
+    -------
+    n, seed : int
+        The two as ints (``core.checks.integer``: a fractional value is refused, not cut).
 
     Raises
     ------
@@ -85,12 +92,11 @@ def check_design(method: str, n: int, seed: int) -> None:
     """
     if method not in METHODS:
         raise InputError("method", f"{method!r} is not one of {', '.join(METHODS)}")
-    if not (isinstance(n, int) and 2 <= n <= MAX_SAMPLES):
-        raise InputError("samples", f"{n!r} is outside the allowed range [2, {MAX_SAMPLES}]")
-    if not (isinstance(seed, int) and 0 <= seed <= MAX_SEED):
-        raise InputError("seed", f"{seed!r} is outside the allowed range [0, {MAX_SEED}] (an integer)")
+    n = checks.integer("samples", n, low=2, high=MAX_SAMPLES)
+    seed = checks.integer("seed", seed, low=0, high=MAX_SEED)
     if method == "sobol" and n & (n - 1):
         raise InputError("samples", f"{n} is not a power of 2, which Sobol' sampling needs (e.g. 512, 1024)")
+    return n, seed
 
 
 def _from_unit(problem: dict, u: np.ndarray) -> np.ndarray:
