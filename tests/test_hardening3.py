@@ -1,6 +1,8 @@
-"""The third round of hostile input: every integer (an option or a config field) is a whole
-number within stated bounds, a fractional value refused rather than cut. Each refusal: one
-line on stderr, exit 2, nothing written."""
+"""The third round of hostile input: an option that does nothing for the chosen model or
+formulation is refused by every command through one table of what each option is for;
+every integer (an option or a config field) is a whole number within stated bounds, a
+fractional value refused rather than cut. Each refusal: one line on stderr, exit 2, nothing
+written."""
 
 import argparse
 
@@ -19,6 +21,91 @@ def refused(capsys, argv, flag, *texts):
     for text in texts:
         assert text in lines[0], (text, lines[0])
     return lines[0]
+
+
+# ------------------------------------------------------------------ options that do nothing
+
+@pytest.mark.parametrize("argv, flag, what", [
+    (["recruit", "--model", "3d", "--stability", "none", "--u", "5"], "--u", "with a penalty (conditional, planar"),
+    (["recruit", "--model", "2d", "--stability", "circle", "--u", "5"], "--u", "penalty"),
+    (["recruit", "--model", "3d", "--stability", "planar", "--scale", "2"], "--scale", "with a perimeter (circle"),
+    (["recruit", "--model", "2d", "--stability", "point", "--scale", "2"], "--scale", "perimeter"),
+    (["recruit", "--model", "3d", "--from", "20"], "--from", "--model 2d"),
+    (["recruit", "--model", "3d", "--to", "90"], "--to", "--model 2d"),
+    (["recruit", "--model", "2d", "--columns", "a,b,c"], "--columns", "--model 3d with a motion file"),
+    (["recruit", "--model", "3d", "--movement", "fast", "--columns", "a,b,c"], "--columns", "motion file"),
+    (["recruit", "--model", "3d", "--task", "lateral", "--columns", "a,b,c"], "--columns", "motion file"),
+    (["recruit", "--model", "3d", "--task", "lateral", "--step", "0.1"], "--step", "the paper's movements"),
+    (["recruit", "--model", "2d", "--movement", "fast"], "--movement", "--model 3d"),
+    (["recruit", "--model", "2d", "--task", "lateral"], "--task", "--model 3d or thoracoscapular"),
+    (["recruit", "--model", "2d", "--osim", "m.osim"], "--osim", "--model thoracoscapular"),
+    (["recruit", "--model", "3d", "--motion", "m.mot", "--body-weight", "700"], "--body-weight", "thoracoscapular"),
+    (["recruit", "--model", "3d", "--cache", "somewhere"], "--cache", "--model thoracoscapular"),
+    (["recruit", "--model", "2d", "--rebuild-cache"], "--rebuild-cache", "thoracoscapular"),
+    (["recruit", "--model", "3d", "--contact"], "--contact", "thoracoscapular"),
+    (["recruit", "--model", "3d", "--reserve-rule", "joint"], "--reserve-rule", "thoracoscapular"),
+    (["recruit", "--model", "thoracoscapular", "--task", "lateral", "--from", "20"], "--from", "--model 2d"),
+    (["recruit", "--model", "thoracoscapular", "--task", "lateral", "--columns", "a,b,c"], "--columns", "3d"),
+    (["recruit", "--model", "thoracoscapular", "--task", "lateral", "--hand-mass", "2"], "--hand-mass", "2d or 3d"),
+    (["recruit", "--model", "thoracoscapular", "--task", "lateral", "--step", "0.1"], "--step", "--model 2d"),
+    (["recruit", "--model", "thoracoscapular", "--task", "lateral", "--movement", "fast"], "--movement", "3d"),
+    (["recruit", "--model", "thoracoscapular", "--task", "lateral", "--fields"], "--fields", "with --contact"),
+    (["recruit", "--model", "thoracoscapular", "--task", "lateral", "--stability", "none", "--u", "1"], "--u",
+     "penalty"),
+    (["recruit3d", "--movement", "slow", "--columns", "a,b,c"], "--columns", "motion file"),
+    (["sweep", "--model", "algebraic", "--fields"], "--fields", "finite-element models"),
+    (["sweep", "--model", "ac", "--drive", "ratios"], "--drive", "--model ac3d"),
+    (["sweep", "--model", "ac3d", "--drive", "ratios", "--stability", "circle"], "--stability", "--drive recruitment"),
+    (["sweep", "--model", "ac3d", "--reverse"], "--reverse", "the 2D models"),
+    (["study", "deficiency", "--seed", "3"], "--seed", "study uncertainty"),
+])
+def test_an_option_that_does_nothing_is_refused_naming_what_it_is_for(tmp_path, capsys, argv, flag, what):
+    """Before this, ``--u`` without a penalty, ``--scale`` without a perimeter, ``--from``
+    beside a 3D or OpenSim model, ``--columns`` beside a paper movement or an Orthoload task
+    were ignored without a word; every command now refuses them with the same sentence."""
+    out = tmp_path / "out"
+    line = refused(capsys, argv + ["--out", str(out)], flag, what, "only for ", ": it does nothing there")
+    assert line.startswith(f"fecontact: error: {flag}: only for ")
+    assert not out.exists() and not (tmp_path / "somewhere").exists()
+
+
+def test_an_option_that_applies_is_not_refused(tmp_path, capsys):
+    """The same options where they do something: the penalty weight of the planar penalty,
+    the scale of the circle, the columns of a motion file, --from of the 2D sweep."""
+    motion = tmp_path / "m.csv"
+    motion.write_text("time,pe,el,ar\n" + "\n".join(f"{0.05 * k},0,{3.0 * k},0" for k in range(8)) + "\n")
+    assert main(["recruit", "--model", "3d", "--motion", str(motion), "--columns", "pe,el,ar", "--stability",
+                 "planar", "--u", "1", "--out", str(tmp_path / "a")]) == 0
+    assert main(["recruit", "--model", "2d", "--stability", "circle", "--scale", "1.5", "--from", "30", "--to", "60",
+                 "--step", "15", "--out", str(tmp_path / "b")]) == 0
+    capsys.readouterr()
+
+
+def test_the_formulations_parameters_follow_the_registry():
+    """Which formulations take --u and --scale is read from the registry (a penalty branch, a
+    perimeter), not listed by hand."""
+    from fecontact.cli.recruit import applies
+    from fecontact.stability.formulations import Stability
+
+    args = argparse.Namespace()
+    for name, u, scale in (("none", False, False), ("point", False, False), ("circle", False, True),
+                           ("ellipse", False, True), ("polynomial", False, True), ("conditional", True, True),
+                           ("planar", True, False), ("curve", True, False)):
+        table = applies(Stability(name))
+        assert (table["u"].when(args), table["scale"].when(args)) == (u, scale), name
+
+
+def test_a_formulation_from_the_config_file_counts(tmp_path, capsys):
+    """--u is judged against the formulation in force: the config's [stability] table when
+    --stability is not given."""
+    cfg = tmp_path / "c.toml"
+    cfg.write_text('[stability]\nname = "circle"\n')
+    refused(capsys, ["recruit", "--model", "2d", "--config", str(cfg), "--u", "2", "--out", str(tmp_path / "o")],
+            "--u", "--stability circle")
+    cfg.write_text('[stability]\nname = "planar"\n')
+    assert main(["recruit", "--model", "2d", "--config", str(cfg), "--u", "2", "--from", "30", "--to", "60", "--step",
+                 "30", "--out", str(tmp_path / "p")]) == 0
+    capsys.readouterr()
 
 
 # ------------------------------------------------------------------ integers

@@ -11,6 +11,8 @@ from ..errors import InputError
 from ..stability.formulations import Stability
 from ..stability.registry import FORMULATIONS
 from . import flags, options, recruit_osim
+from .applies import Applies, for_values, refuse_inapplicable, remember_defaults
+from .recruit3d import APPLIES as APPLIES_3D
 from .recruit3d import is_motion_file, movement
 
 FILES = ("recruit.csv", "recruit.json", "recruit.png")
@@ -65,6 +67,7 @@ def add(sub) -> None:
     recruit_osim.add_arguments(rc)
     options.add_output(rc)
     rc.set_defaults(run=run)
+    remember_defaults(rc)
 
 
 def stability(args) -> Stability:
@@ -83,13 +86,58 @@ def stability(args) -> Stability:
         return base.replace(**changes)
 
 
+def _penalised(formulation, st: Stability) -> bool:
+    return any(branch.penalty is not None for branch in formulation.branches(st))
+
+
+def _bounded(formulation, st: Stability) -> bool:
+    return formulation.perimeter is not None
+
+
+def _formulations_with(st: Stability, uses, what: str) -> Applies:
+    """Where the formulation in force is one for which ``uses(formulation, st)`` holds (read
+    from the registry; a formulation the registry does not hold is not judged)."""
+    from ..stability.registry import REGISTRY
+
+    names = tuple(name for name in FORMULATIONS if name in REGISTRY and uses(REGISTRY[name], st))
+    judged = st.name in REGISTRY
+    return Applies(lambda a: not judged or st.name in names, f"the formulations with {what} ({', '.join(names)})")
+
+
+def applies(st: Stability) -> dict[str, Applies]:
+    """What each option of ``recruit`` is for (``applies``), given the formulation in force.
+
+    Parameters
+    ----------
+    st : Stability
+        The formulation and its parameters (``stability(args)``).
+
+    Returns
+    -------
+    dict of str to Applies
+        Option dest -> its rule: the penalty weight where the formulation has a penalty, the
+        perimeter scale where it has a perimeter, the 2D sweep's angles, the 3D model's motion
+        options (``recruit3d.APPLIES``), the OpenSim model's (``recruit_osim.APPLIES``).
+    """
+    two_d = for_values("model", "2d")
+    return {
+        "u": _formulations_with(st, _penalised, "a penalty"),
+        "scale": _formulations_with(st, _bounded, "a perimeter"),
+        "start": two_d, "stop": two_d, "hand_mass": for_values("model", "2d", "3d"),
+        "movement": for_values("model", "3d"), "motion": for_values("model", "3d", "thoracoscapular"),
+        "task": for_values("model", "3d", "thoracoscapular"),
+        "columns": Applies(lambda a: a.model == "3d" and APPLIES_3D["columns"].when(a),
+                           f"--model 3d with {APPLIES_3D['columns'].to}"),
+        "step": Applies(lambda a: a.model == "2d" or (a.model == "3d" and APPLIES_3D["step"].when(a)),
+                        f"--model 2d and {APPLIES_3D['step'].to}"),
+        **recruit_osim.APPLIES,
+    }
+
+
 def _recruit_2d(args, st: Stability):
     from ..studies.stability2d import recruit_2d
     from ..studies.sweep import sweep_angles
 
-    for flag, value in (("--movement", args.movement), ("--motion", args.motion), ("--task", args.task)):
-        if value is not None:
-            raise InputError(flag, "only for --model 3d (the 2D model sweeps abduction: --from, --to, --step)")
     params = options.shoulder_parameters(args)
     angles = sweep_angles(args.start, args.stop, 1.0 if args.step is None else args.step)
     return (lambda: recruit_2d(params, angles, st, path=args.path)), ("alpha_deg", "abduction (deg)", "F_GH_BW")
@@ -102,10 +150,6 @@ def _recruit_3d(args, st: Stability):
     if sum(a is not None for a in (args.movement, args.motion, args.task)) > 1:
         raise InputError("--movement", "give one of --movement, --motion, --task")
     base = options.shoulder3d_parameters(args)
-    if args.step is not None and (args.task is not None or args.motion is not None
-                                  or is_motion_file(args.movement)):
-        raise InputError("--step", "only for the paper's movements (--movement slow, rotation, fast, invivo) "
-                         "and --model 2d: a recorded motion keeps its own frames")
     if args.task is not None:
         from ..shoulder3d.orthoload import subject_parameters, task_motion
 
@@ -125,14 +169,9 @@ def run(args) -> int:
     from ..stability.registry import REGISTRY
 
     st = stability(args)
+    refuse_inapplicable(args, applies(st), f"--model {args.model} --stability {st.name}")
     if args.model == "thoracoscapular":
         return recruit_osim.run(args, st)
-    for flag in ("--osim", "--body-weight", "--reserve-rule", "--cache"):
-        if getattr(args, flag[2:].replace("-", "_")) is not None:
-            raise InputError(flag, "only for --model thoracoscapular")
-    for flag in ("--contact", "--fields", "--rebuild-cache"):
-        if getattr(args, flag[2:].replace("-", "_")):
-            raise InputError(flag, "only for --model thoracoscapular")
     if args.path == "convex" and not REGISTRY[st.name].has_convex(two_d=args.model == "2d"):
         raise InputError("--path", f"{st.name} has no convex path in {args.model.upper()}; use auto or nonlinear")
     solve, (x_key, x_label, peak_key) = _recruit_2d(args, st) if args.model == "2d" else _recruit_3d(args, st)

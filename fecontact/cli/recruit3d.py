@@ -12,6 +12,7 @@ from .._version import __version__
 from ..core import checks
 from ..errors import InputError
 from . import options
+from .applies import Applies, refuse_inapplicable, remember_defaults
 
 FILES = ("recruit3d.csv", "recruit3d.json", "recruit3d.png")
 MOVEMENT_SECONDS = 10.0
@@ -41,11 +42,28 @@ def add(sub) -> None:
                     "(scalars of Shoulder3DParameters and [shoulder3d.muscles.NAME] tables)")
     options.add_output(r3)
     r3.set_defaults(run=run)
+    remember_defaults(r3)
 
 
 def is_motion_file(name: str | None) -> bool:
     """Whether a --movement or --motion value names a recorded motion (.mot or CSV)."""
     return Path(name or "").suffix.lower() in (".mot", ".csv")
+
+
+def _recorded(args) -> bool:
+    """Whether the motion is a recorded one (``recruit`` also has --motion and --task)."""
+    return (getattr(args, "motion", None) is not None or getattr(args, "task", None) is not None
+            or is_motion_file(args.movement))
+
+
+APPLIES = {
+    "columns": Applies(lambda a: getattr(a, "task", None) is None and _recorded(a),
+                       "a motion file (a .mot or .csv file's columns)"),
+    "step": Applies(lambda a: not _recorded(a), "the paper's movements (--movement slow, rotation, fast, "
+                    "invivo; a recorded motion keeps its own frames)"),
+}
+"""What the motion options are for (``applies``): the columns of a motion file, the step of
+the paper's movements."""
 
 
 def movement(name: str, step: float | None, cols, field: str = "movement"):
@@ -67,9 +85,8 @@ def run(args) -> int:
     from ..io.result_folder import ResultFolder
     from ..shoulder3d.motion_run import run_motion
 
+    refuse_inapplicable(args, APPLIES, f"--movement {args.movement}")
     p = options.with_hand_mass(options.shoulder3d_parameters(args), args.hand_mass)
-    if is_motion_file(args.movement) and args.step is not None:
-        raise InputError("--step", "only for the paper's movements: a motion file keeps its own frames")
     motion = movement(args.movement, args.step, options.columns(args))
     options.require_plotting()
     with ResultFolder(args.out, FILES, args.force) as staging:

@@ -15,6 +15,7 @@ from .._version import __version__
 from ..errors import InputError
 from ..stability.formulations import Stability
 from . import options
+from .applies import Applies
 
 FILES = ("recruit.csv", "recruit.json", "activations.sto", "reserves.sto", "activations.png", "force_magnitude.png",
          "force_direction.png")
@@ -48,6 +49,13 @@ def add_arguments(rc) -> None:
                     "(OUT/fields.pvd, OUT/fields/*.vtu: the deformed cap per frame)")
 
 
+_OSIM = Applies(lambda a: a.model == "thoracoscapular", "--model thoracoscapular")
+APPLIES = {"osim": _OSIM, "body_weight": _OSIM, "reserve_rule": _OSIM, "cache": _OSIM, "rebuild_cache": _OSIM,
+           "contact": _OSIM, "fields": Applies(lambda a: _OSIM.when(a) and a.contact,
+                                               "--model thoracoscapular with --contact (the cartilage's fields)")}
+"""What the options of ``add_arguments`` are for (``applies``; ``recruit`` refuses them elsewhere)."""
+
+
 def _progress(label: str):
     bar = None
 
@@ -67,11 +75,6 @@ def _inputs(args):
     from ..osim.tasks import RESERVE_RULE
     from ..shoulder3d.orthoload import BODY_WEIGHT_N
 
-    for flag, value in (("--movement", args.movement), ("--hand-mass", args.hand_mass), ("--step", args.step)):
-        if value is not None:
-            raise InputError(flag, "not for --model thoracoscapular (its model file sets the body and the motion)")
-    if args.fields and not args.contact:
-        raise InputError("--fields", "only with --contact (the fields are the cartilage's)")
     if args.task is not None:
         if args.osim is not None or args.motion is not None:
             raise InputError("--task", "give either --task or --osim with --motion, not both")

@@ -6,6 +6,7 @@ from __future__ import annotations
 from ..errors import InputError
 from ..stability.registry import FORMULATIONS
 from . import options, outputs, uncertainty
+from .applies import Applies, for_values, refuse_inapplicable, remember_defaults
 
 STUDIES = ("deficiency", "load", "stability", "coupling", "uncertainty")
 MAX_EVERY = 1000
@@ -48,8 +49,8 @@ def add(sub) -> None:
                     help="coupling: formulations (default all)")
     uncertainty.add_arguments(st)
     options.add_output(st, required=False)
-    st.set_defaults(run=run, defaults={a.dest: (a.default, a.option_strings[-1]) for a in st._actions
-                                       if a.option_strings and a.dest not in ("help", "defaults")})
+    st.set_defaults(run=run)
+    remember_defaults(st)
 
 
 def _uncertainty_2d(args) -> bool:
@@ -58,44 +59,32 @@ def _uncertainty_2d(args) -> bool:
     return args.name == "uncertainty" and (args.model or "ac") in MODELS_2D
 
 
-def _thoracoscapular(*studies):
-    return lambda args: args.name in studies and args.model == "thoracoscapular"
-
-
-def _studies(*names):
-    return lambda args: args.name in names
+def _studies(*names) -> Applies:
+    return for_values("name", *names, label="study")
 
 
 _UNCERTAINTY_ONLY = ("ranges", "method", "samples", "seed", "workers", "scheduler", "resume", "example_ranges")
+_ANGLES = Applies(lambda a: a.name in ("deficiency", "load", "coupling") or _uncertainty_2d(a),
+                  "study deficiency, load, coupling and uncertainty on a 2D model")
+_FORMULATION = Applies(lambda a: a.name == "uncertainty" and a.model in ("stability", "thoracoscapular"),
+                       "study uncertainty --model stability or thoracoscapular")
 APPLIES = {
-    "start": lambda a: a.name in ("deficiency", "load", "coupling") or _uncertainty_2d(a),
-    "config": lambda a: a.name in ("deficiency", "load", "coupling") or _uncertainty_2d(a)
-    or (a.name == "stability" and a.model != "thoracoscapular"),
+    "start": _ANGLES, "stop": _ANGLES, "step": _ANGLES,
+    "config": Applies(lambda a: _ANGLES.when(a) or (a.name == "stability" and a.model != "thoracoscapular"),
+                      "study deficiency, load, coupling, uncertainty on a 2D model and stability --model 3d"),
     "tasks": _studies("stability"), "no_sensitivity": _studies("stability"),
-    "every": lambda a: a.name == "stability" and a.model != "thoracoscapular",
-    "cache": _thoracoscapular("stability", "uncertainty"),
+    "every": Applies(lambda a: a.name == "stability" and a.model != "thoracoscapular", "study stability --model 3d"),
+    "cache": Applies(lambda a: a.name in ("stability", "uncertainty") and a.model == "thoracoscapular",
+                     "study stability and uncertainty with --model thoracoscapular"),
     "formulations": _studies("coupling"), "model": _studies("stability", "uncertainty"),
-    "formulation": lambda a: a.name == "uncertainty" and a.model in ("stability", "thoracoscapular"),
+    "formulation": _FORMULATION, "task": _FORMULATION,
     **{k: _studies("uncertainty") for k in _UNCERTAINTY_ONLY},
 }
-"""Which study (and model) each option is for; ``--to`` and ``--step`` go with ``--from``,
-``--task`` with ``--formulation``."""
-_SAME = {"stop": "start", "step": "start", "task": "formulation"}
-
-
-def refuse_inapplicable(args) -> None:
-    """An option given a value other than its default where it does nothing is refused,
-    naming it and the studies it is for (``--movement`` is refused the same way)."""
-    for dest, (default, flag) in args.defaults.items():
-        applies = APPLIES.get(_SAME.get(dest, dest))
-        if applies is None or applies(args) or getattr(args, dest) == default:
-            continue
-        model = f" --model {args.model}" if args.model else ""
-        raise InputError(flag, f"not for study {args.name}{model}: it does nothing there")
+"""Which study (and model) each option is for (``applies``)."""
 
 
 def run(args) -> int:
-    refuse_inapplicable(args)
+    refuse_inapplicable(args, APPLIES, f"study {args.name}" + (f" --model {args.model}" if args.model else ""))
     if args.name == "uncertainty":
         return uncertainty.run(args)
     if not args.out:
@@ -172,10 +161,7 @@ def _stability_thoracoscapular(args) -> int:
     from ..studies.osim_stability import run_osim_study
     from .recruit_osim import motion_maps
 
-    tasks = options.name_list("--tasks", args.tasks, TASKS)
-    if args.every != 1 or args.config is not None:
-        raise InputError("--every" if args.every != 1 else "--config", "not for --model thoracoscapular (every "
-                         "frame of the published motions is solved)")
+    tasks = options.name_list("--tasks", args.tasks, TASKS)        # --every, --config: refused by APPLIES
     options.require_plotting()
     maps = {t: motion_maps(model_path(t), motion_path(t), args.cache, False)[0] for t in tasks}
 

@@ -8,10 +8,10 @@ import time
 
 import numpy as np
 
-from ..errors import InputError
 from ..io.reports import solved_rows
 from ..result import Status
 from . import flags, options, outputs
+from .applies import Applies, for_values, refuse_inapplicable, remember_defaults
 
 
 def add(sub) -> None:
@@ -54,6 +54,18 @@ def add(sub) -> None:
                     "files (OUT/fields.pvd, OUT/fields/*.vtu: deformed cartilage with displacement, "
                     "contact pressure, von Mises and hydrostatic stress; head and muscle paths)")
     sw.set_defaults(run=run)
+    remember_defaults(sw)
+
+
+APPLIES = {
+    "drive": for_values("model", "ac3d"),
+    "stability": Applies(lambda a: a.model == "ac3d" and a.drive == "recruitment",
+                         "--model ac3d with --drive recruitment (it recruits the muscle forces)"),
+    "reverse": Applies(lambda a: a.model != "ac3d", "the 2D models (the 3D model marches up and down from where "
+                       "it seats the head)"),
+    "fields": Applies(lambda a: a.model != "algebraic", "the finite-element models (bs, ac, ac3d)"),
+}
+"""What the options only some models use are for (``applies``)."""
 
 
 def run(args) -> int:
@@ -62,18 +74,15 @@ def run(args) -> int:
     from ..studies.sweep import run_sweep, sweep_angles
 
     t0 = time.perf_counter()
+    refuse_inapplicable(args, APPLIES, f"--model {args.model}" + (f" --drive {args.drive}" if args.model == "ac3d"
+                                                                  else ""))
     angles = sweep_angles(args.start, args.stop, args.step)
     if args.model == "ac3d":
         return _run_ac3d(args, angles, t0)
-    for flag, value in (("--stability", args.stability), ("--drive", args.drive != "recruitment" or None)):
-        if value is not None:
-            raise InputError(flag, "only for --model ac3d")
     if args.reverse:
         angles = angles[::-1]
     params = options.shoulder_parameters(args)
     fe = options.fe_parameters(args)
-    if args.fields and args.model == "algebraic":
-        raise InputError("--fields", "field output needs a finite-element model (--model bs or ac)")
     if not args.no_figures:
         options.require_plotting()
     with ResultFolder(args.out, outputs.SWEEP_FILES, args.force) as staging:
@@ -92,14 +101,9 @@ def _run_ac3d(args, angles, t0: float) -> int:
     from ..io.result_folder import ResultFolder
     from ..studies.ac3d import run_ac3d
 
-    if args.reverse:
-        raise InputError("--reverse", "only for the 2D finite-element models (the 3D model marches up and down "
-                         "from where it seats the head)")
     params = options.contact3d_parameters(args)
     stability = None
     if args.stability is not None:
-        if args.drive != "recruitment":
-            raise InputError("--stability", "recruits the muscle forces: only with --drive recruitment")
         with flags.scope("stability"):
             stability = options.config(args).stability.replace(name=args.stability)
     if not args.no_figures:
