@@ -210,3 +210,96 @@ def test_the_integer_check():
         with pytest.raises(InputError, match=None) as err:
             integer("n", value, low=1, high=9)
         assert text in str(err.value), (value, str(err.value))
+
+
+# ------------------------------------------------------------------ OpenSim models the maps cannot use
+
+MUSCLE = "TrapeziusScapula_M"
+"""The first muscle of the shipped posterior-raise model (a Millard2012EquilibriumMuscle)."""
+
+
+def _model_variant(tmp_path, old: str, new: str, count: int = 1):
+    """A copy of the shipped posterior-raise model with ``old`` replaced by ``new`` in the
+    XML text (the first ``count`` times)."""
+    from fecontact.osim.tasks import model_path
+
+    text = model_path("posterior").read_text()
+    assert old in text
+    path = tmp_path / "variant.osim"
+    path.write_text(text.replace(old, new, count))
+    return path
+
+
+def _thelen(tmp_path):
+    """The first muscle's element renamed Thelen2003Muscle (its Millard curves then unknown
+    properties, which OpenSim ignores)."""
+    from fecontact.osim.tasks import model_path
+
+    text = model_path("posterior").read_text()
+    start = text.index(f'<Millard2012EquilibriumMuscle name="{MUSCLE}">')
+    end = text.index("</Millard2012EquilibriumMuscle>", start)
+    body = text[start:end].replace("<Millard2012EquilibriumMuscle", "<Thelen2003Muscle", 1)
+    path = tmp_path / "thelen.osim"
+    path.write_text(text[:start] + body + "</Thelen2003Muscle>" + text[end + len("</Millard2012EquilibriumMuscle>"):])
+    return path
+
+
+def test_a_thelen_muscle_is_refused_when_the_model_is_loaded(tmp_path):
+    """OpenSim 4 implements neither a rigid tendon nor the absence of activation dynamics for
+    Thelen2003Muscle (the maps' assumptions): the model is refused on loading, naming the
+    muscle, its type and the supported types, instead of an internal error in the first frame."""
+    pytest.importorskip("opensim")
+    from fecontact.osim.model import SUPPORTED_MUSCLES, layout, load_model
+
+    with pytest.raises(InputError) as err:
+        layout(load_model(_thelen(tmp_path)))
+    assert err.value.field == "model_path" and "\n" not in str(err.value)
+    for text in (repr(MUSCLE), "Thelen2003Muscle", *SUPPORTED_MUSCLES):
+        assert text in err.value.problem
+
+
+@pytest.mark.parametrize("old, new, parameter", [
+    ("<max_isometric_force>470.39999999999998</max_isometric_force>", "<max_isometric_force>NaN</max_isometric_force>",
+     "max_isometric_force: nan"),
+    ("<max_isometric_force>470.39999999999998</max_isometric_force>", "<max_isometric_force>-470</max_isometric_force>",
+     "max_isometric_force: -470"),
+    ("<tendon_slack_length>0.034882023585736832</tendon_slack_length>",
+     "<tendon_slack_length>inf</tendon_slack_length>", "tendon_slack_length: inf"),
+    ("<pennation_angle_at_optimal>0</pennation_angle_at_optimal>",
+     "<pennation_angle_at_optimal>nan</pennation_angle_at_optimal>", "pennation_angle_at_optimal: nan"),
+    ("<max_contraction_velocity>10</max_contraction_velocity>",
+     "<max_contraction_velocity>-1</max_contraction_velocity>", "max_contraction_velocity: -1"),
+])
+def test_a_muscle_parameter_that_is_not_finite_or_in_range_is_named(tmp_path, old, new, parameter):
+    pytest.importorskip("opensim")
+    from fecontact.osim.model import layout, load_model
+
+    with pytest.raises(InputError) as err:
+        layout(load_model(_model_variant(tmp_path, old, new)))
+    assert err.value.field == "model_path" and f"muscle {MUSCLE!r} (Millard2012EquilibriumMuscle)" in err.value.problem
+    assert parameter in err.value.problem and "outside the allowed range" in err.value.problem
+
+
+@pytest.mark.parametrize("variant, texts", [
+    ("thelen", ("Thelen2003Muscle", "supported: Millard2012EquilibriumMuscle")),
+    ("nan", ("max_isometric_force: nan",)),
+])
+def test_the_command_refuses_such_a_model_before_any_frame(tmp_path, capsys, variant, texts):
+    """One line, exit 2, under --osim, before a frame is computed: no cache file, no output
+    (it was exit 5 for the Thelen muscle, and for the NaN a note on the maps after building
+    every frame)."""
+    import time
+
+    pytest.importorskip("opensim")
+    from fecontact.osim.tasks import motion_path
+
+    model = _thelen(tmp_path) if variant == "thelen" else _model_variant(
+        tmp_path, "<max_isometric_force>470.39999999999998</max_isometric_force>",
+        "<max_isometric_force>NaN</max_isometric_force>")
+    cache, out = tmp_path / "cache", tmp_path / "o"
+    t0 = time.perf_counter()
+    refused(capsys, ["recruit", "--model", "thoracoscapular", "--osim", str(model), "--motion",
+                     str(motion_path("posterior")), "--body-weight", "700", "--cache", str(cache), "--out", str(out)],
+            "--osim", repr(MUSCLE), *texts)
+    assert time.perf_counter() - t0 < 10
+    assert not out.exists() and not list(cache.rglob("*.npz"))

@@ -29,8 +29,8 @@ def add_arguments(rc) -> None:
     from ..shoulder3d.orthoload import BODY_WEIGHT_N
 
     rc.add_argument("--osim", default=None, metavar="MODEL.osim", help="thoracoscapular: any OpenSim model (with "
-                    "--motion); it needs the joint GlenoHumeral and the markers Glenoid_Center, HumHead_Center, "
-                    "Glenoid_Edge")
+                    "--motion); it needs the joint GlenoHumeral, the markers Glenoid_Center, HumHead_Center, "
+                    "Glenoid_Edge and Millard2012EquilibriumMuscle muscles")
     rc.add_argument("--body-weight", type=float, default=None, metavar="N",
                     help=f"thoracoscapular: body weight for %%BW (default {BODY_WEIGHT_N:g} N with --task; required "
                     "with --osim)")

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..core import checks
 from ..core.text_files import regular_file
 from ..errors import InputError
 
@@ -12,6 +13,21 @@ INSTALL = "pip install 'fecontact[opensim]'"
 GLENOID_MARKERS = ("Glenoid_Center", "HumHead_Center", "Glenoid_Edge")
 """The markers of Hasan et al. 2025's glenoid frame: cavity centre, head centre, cavity edge."""
 GH_JOINT = "GlenoHumeral"
+SUPPORTED_MUSCLES = ("Millard2012EquilibriumMuscle",)
+"""The muscle types whose maps are what recruitment assumes (a rigid tendon, a force a AF + PF
+linear in the activation; validated against the published solutions of Hasan et al. 2025).
+Thelen2003Muscle, the other common type, implements neither a rigid tendon nor the absence of
+activation dynamics in OpenSim 4, and its force-velocity relation depends on the activation."""
+MUSCLE_PARAMETERS = {
+    "max_isometric_force": ("getMaxIsometricForce", dict(low=0.0, low_open=True)),
+    "optimal_fiber_length": ("getOptimalFiberLength", dict(low=0.0, low_open=True)),
+    "tendon_slack_length": ("getTendonSlackLength", dict(low=0.0)),
+    "pennation_angle_at_optimal": ("getPennationAngleAtOptimalFiberLength", dict(low=0.0, high=1.5707963267948966,
+                                                                                  high_open=True)),
+    "max_contraction_velocity": ("getMaxContractionVelocity", dict(low=0.0, low_open=True)),
+}
+"""Each muscle parameter the maps use: its OpenSim getter and its allowed range (in SI units,
+radians; finite)."""
 
 
 def opensim_package(field: str = "model"):
@@ -81,7 +97,8 @@ def load_model(path, field: str = "model_path"):
     Returns
     -------
     opensim.Model
-        The model, with its system initialised (OpenSim's log set to errors only).
+        The model, with its system initialised (OpenSim's log turned off: its errors are
+        raised, as one line).
 
     Raises
     ------
@@ -91,7 +108,7 @@ def load_model(path, field: str = "model_path"):
     """
     osim = opensim_package(field)
     path = regular_file(path, field)
-    osim.Logger.setLevelString("error")
+    osim.Logger.setLevelString("off")    # its errors become one-line InputErrors; its log would add lines
     try:
         model = osim.Model(str(path))
         model.initSystem()
@@ -119,8 +136,9 @@ def layout(model, field: str = "model_path") -> ModelLayout:
     Raises
     ------
     InputError
-        Where the model has no muscles, no joint named ``GlenoHumeral``, or lacks one of the
-        glenoid markers of Hasan et al. 2025 (``Glenoid_Center``, ``HumHead_Center``,
+        Where the model has no muscles, a muscle of a type or with parameters the maps cannot
+        use (``check_muscles``), no joint named ``GlenoHumeral``, or lacks one of the glenoid
+        markers of Hasan et al. 2025 (``Glenoid_Center``, ``HumHead_Center``,
         ``Glenoid_Edge``).
     """
     osim = opensim_package(field)
@@ -132,6 +150,7 @@ def layout(model, field: str = "model_path") -> ModelLayout:
     reserves = [r for r in reserves if r is not None]
     if muscles.getSize() == 0:
         raise InputError(field, "the model has no muscles to recruit")
+    check_muscles(muscles, field)
     if not model.getJointSet().contains(GH_JOINT):
         raise InputError(field, f"the model has no joint named {GH_JOINT!r} (the glenohumeral joint)")
     markers = model.getMarkerSet()
@@ -144,6 +163,37 @@ def layout(model, field: str = "model_path") -> ModelLayout:
                        tuple(muscles.get(i).getName() for i in range(muscles.getSize())),
                        tuple(r.getName() for r in reserves),
                        tuple(r.get_coordinate() for r in reserves))
+
+
+def check_muscles(muscles, field: str = "model_path") -> None:
+    """Every muscle of a type the maps support, its parameters finite and in range; checked
+    when the model is loaded, before any frame is computed.
+
+    Parameters
+    ----------
+    muscles : opensim.SetMuscles
+        The model's muscles (``model.getMuscles()``).
+    field : str, optional
+        The input field an error names (default ``"model_path"``).
+
+    Raises
+    ------
+    InputError
+        Naming the first muscle of another type than ``SUPPORTED_MUSCLES`` (and its type), or
+        the first muscle and parameter of ``MUSCLE_PARAMETERS`` that is not finite or out of
+        its range (a NaN ``max_isometric_force``, a negative ``optimal_fiber_length``).
+    """
+    for i in range(muscles.getSize()):
+        muscle = muscles.get(i)
+        name, kind = muscle.getName(), muscle.getConcreteClassName()
+        if kind not in SUPPORTED_MUSCLES:
+            raise InputError(field, f"muscle {name!r} is a {kind}; supported: {', '.join(SUPPORTED_MUSCLES)} (the "
+                             "maps need a rigid tendon and a force linear in the activation)")
+        for parameter, (getter, allowed) in MUSCLE_PARAMETERS.items():
+            try:
+                checks.number(parameter, getattr(muscle, getter)(), **allowed)
+            except InputError as err:
+                raise InputError(field, f"muscle {name!r} ({kind}): {err}") from None
 
 
 def check_columns(columns, lay: ModelLayout, field: str = "motion_path") -> list[int]:
