@@ -11,14 +11,14 @@ Exit codes (each failure is one line on stderr, never a traceback):
   what was asked; a previous result is left as it was (a closed stdout is not a failure:
   its messages are dropped, see ``streams``);
 - 5: an internal error (a bug: please report it with the command);
-- 130 / 143: interrupted by SIGINT / SIGTERM; nothing written, a previous result intact.
+- 130 / 143: interrupted by SIGINT / SIGTERM; nothing written, a previous result intact (while
+  OpenSim builds a motion's maps, at the end of the frame: ``interrupts``).
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
-import signal
 import sys
 import warnings
 
@@ -26,14 +26,13 @@ import numpy as np
 
 from .._version import __version__
 from ..errors import InputError, Interrupted, OutputError, SolverError
-from . import config, recruit, recruit3d, study, sweep, validate, verify
+from . import config, interrupts, recruit, recruit3d, study, sweep, validate, verify
 from .flags import in_flags
 from .options import (
     EXIT_INPUT,
     EXIT_INTERRUPTED,
     EXIT_OUTPUT,
     EXIT_SOLVER,
-    EXIT_TERMINATED,
     Parser,
     numeric_values_as_options,
 )
@@ -58,25 +57,6 @@ def build_parser() -> Parser:
     return parser
 
 
-def _terminate(signum, frame):
-    raise Interrupted("SIGTERM", EXIT_TERMINATED)
-
-
-@contextlib.contextmanager
-def _signals():
-    """SIGTERM raises ``Interrupted`` (SIGINT raises KeyboardInterrupt), so that every
-    staging folder is removed on the way out; the previous handler comes back after."""
-    try:
-        previous = signal.signal(signal.SIGTERM, _terminate)
-    except ValueError:                       # not the main thread: leave signals alone
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-
-
 def _fail(code: int, text: str) -> int:
     with contextlib.suppress(OSError):
         print(f"fecontact: {text}", file=sys.stderr)
@@ -96,7 +76,7 @@ def _run(argv) -> int:
 def main(argv=None) -> int:
     os.environ["MPLBACKEND"] = "Agg"          # figures go to files; an invalid setting cannot stop them
     try:
-        with _signals(), stdout_that_may_close(), warnings.catch_warnings(), np.errstate(all="ignore"):
+        with interrupts.handled(), stdout_that_may_close(), warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")   # results are checked for finite values, not for warnings
             return _run(argv)
     except InputError as err:

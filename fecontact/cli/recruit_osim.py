@@ -14,7 +14,7 @@ import numpy as np
 from .._version import __version__
 from ..errors import InputError
 from ..stability.formulations import Stability
-from . import options
+from . import interrupts, options
 from .applies import Applies
 
 FILES = ("recruit.csv", "recruit.json", "activations.sto", "reserves.sto", "activations.png", "force_magnitude.png",
@@ -90,14 +90,21 @@ def _inputs(args):
 
 
 def motion_maps(model, motion, cache, rebuild: bool):
-    """The maps of a motion, from the cache or built; (maps, cache file, build seconds or None)."""
+    """The maps of a motion, from the cache or built; (maps, cache file, build seconds or None).
+    A SIGINT or SIGTERM stops the build between two frames, never inside OpenSim
+    (``interrupts.deferred``): nothing is cached then."""
     from ..io.maps_cache import cached_maps
     from ..osim.linear_maps import build_maps
     from ..osim.model import opensim_package
 
     opensim_package()
-    return cached_maps(model, motion, lambda: build_maps(model, motion, on_frame=_progress(Path(motion).stem)),
-                       cache_dir=cache, rebuild=rebuild, on_note=lambda text: print(f"note: {text}", file=sys.stderr))
+    progress = _progress(Path(motion).stem)
+    with interrupts.deferred() as check:
+        def on_frame(k: int, n: int) -> None:
+            progress(k, n)
+            check()
+        return cached_maps(model, motion, lambda: build_maps(model, motion, on_frame=on_frame), cache_dir=cache,
+                           rebuild=rebuild, on_note=lambda text: print(f"note: {text}", file=sys.stderr))
 
 
 def versions() -> dict:
