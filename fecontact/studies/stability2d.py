@@ -72,8 +72,8 @@ def problems_2d(params: ShoulderParameters, alpha_deg, fmax) -> tuple[list[Frame
     gh_deg, st_deg = params.split_abduction(alpha)
     lines = muscle_lines(params, np.radians(gh_deg))
     loads = external_loads(params, np.radians(gh_deg), np.radians(st_deg))
-    m_ext = sum(cross(x, f) for x, f in loads) / 1000.0          # N m
-    f_ext = sum(f for _, f in loads)
+    m_ext = np.sum([cross(x, f) for x, f in loads], axis=0) / 1000.0          # N m
+    f_ext = np.sum([f for _, f in loads], axis=0)
     probs = [FrameProblem.from_reaction(lines.moment_arm[k][None, :] / 1000.0, np.array([-m_ext[k]]), fmax,
                                         -f_ext[k], lines.direction[k], GLENOID_2D)
              for k in range(len(alpha))]
