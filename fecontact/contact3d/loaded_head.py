@@ -313,9 +313,8 @@ class LoadedHead(FEModel):
         """Every frame in turn, each from the last converged one. A frame without a solution
         is reported and left out of the load path; after one, each frame is first tried by
         Newton straight from the last converged frame (forces a cap cannot hold come in
-        runs: the march's cut-backs would spend minutes on each), and the march resumes at
-        the first that converges. The head is seated only where no frame has converged
-        yet.
+        runs: the march's cut-backs would spend minutes on each), then, where that fails,
+        by seating the head afresh under it; the march resumes at the first that converges.
 
         Parameters
         ----------
@@ -341,6 +340,10 @@ class LoadedHead(FEModel):
             if last is None or direct:
                 k = ahead.pop(0)
                 u, its, why = self._seat_at(k) if last is None else self._direct(k, last)
+                if why is not None and last is not None:          # too far from the last: seated afresh
+                    u, more, seated_why = self._seat_at(k)
+                    its += more
+                    why = None if seated_why is None else f"{why}; seated afresh: {seated_why}"
                 nit += its
                 if why is not None:
                     failures[k] = why
