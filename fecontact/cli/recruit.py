@@ -8,7 +8,7 @@ import numpy as np
 
 from .._version import __version__
 from ..errors import InputError
-from ..stability.formulations import Stability
+from ..stability.formulations import CARTILAGE, Stability
 from ..stability.registry import FORMULATIONS
 from . import flags, options, recruit_osim
 from .applies import Applies, for_values, refuse_inapplicable, remember_defaults
@@ -44,8 +44,11 @@ def add(sub) -> None:
     rc.add_argument("--model", default="3d", choices=MODELS,
                     help="2d, 3d (default) or thoracoscapular (an OpenSim model; needs the extra opensim)")
     rc.add_argument("--stability", default=None, metavar="NAME",
-                    help=f"{', '.join(FORMULATIONS)} (default: the config's [stability] table, else {st.name})")
-    rc.add_argument("--u", type=float, default=None, help=f"penalty weight (default {st.u:g})")
+                    help=f"{', '.join(FORMULATIONS)} (default: the config's [stability] table, else {st.name}); "
+                    f"thoracoscapular also {CARTILAGE}: the 3D glenoid cap holds the joint force (two-way)")
+    rc.add_argument("--u", type=float, default=None, help=f"penalty weight (default {st.u:g}); with --stability "
+                    f"{CARTILAGE}: the weight on the head's squared translation across the glenoid face, per mm^2 "
+                    "(default 0)")
     rc.add_argument("--scale", type=float, default=None, help=f"perimeter scale (default {st.scale:g})")
     rc.add_argument("--reserve-weight", default=None, metavar="V|none",
                     help=f"weight of the squared reserve moments (default {st.reserve_weight:g}; none: no reserves)")
@@ -73,8 +76,9 @@ def add(sub) -> None:
 def stability(args) -> Stability:
     """The formulation and its parameters: the config's [stability] table (the defaults
     without one), then --stability, --u, --scale and --reserve-weight where given."""
-    changes: dict = {k: v for k, v in (("name", args.stability), ("u", args.u), ("scale", args.scale))
-                     if v is not None}
+    name = None if args.stability == CARTILAGE else args.stability   # the cartilage's: a recruitment without one
+    u = None if args.stability == CARTILAGE else args.u                # the cartilage's u is its own (recruit_osim)
+    changes: dict = {k: v for k, v in (("name", name), ("u", u), ("scale", args.scale)) if v is not None}
     if args.reserve_weight is not None:
         text = str(args.reserve_weight).strip().lower()
         try:
@@ -104,13 +108,17 @@ def _formulations_with(st: Stability, uses, what: str) -> Applies:
     return Applies(lambda a: not judged or st.name in names, f"the formulations with {what} ({', '.join(names)})")
 
 
-def applies(st: Stability) -> dict[str, Applies]:
+def applies(st: Stability, cartilage: bool = False) -> dict[str, Applies]:
     """What each option of ``recruit`` is for (``applies``), given the formulation in force.
 
     Parameters
     ----------
     st : Stability
         The formulation and its parameters (``stability(args)``).
+    cartilage : bool, optional
+        Whether the formulation is the cartilage's (``--stability contact``): its ``--u``
+        weighs the head's translation; it has no perimeter, one solution path, and always
+        solves the cap (default False).
 
     Returns
     -------
@@ -120,6 +128,8 @@ def applies(st: Stability) -> dict[str, Applies]:
         options (``recruit3d.APPLIES``), the OpenSim model's (``recruit_osim.APPLIES``).
     """
     two_d = for_values("model", "2d")
+    if cartilage:
+        return {**applies(st), **recruit_osim.applies_to_cartilage()}
     return {
         "u": _formulations_with(st, _penalised, "a penalty"),
         "scale": _formulations_with(st, _bounded, "a perimeter"),
@@ -168,10 +178,15 @@ def run(args) -> int:
     from ..io.result_folder import ResultFolder
     from ..stability.registry import REGISTRY
 
+    cartilage = args.stability == CARTILAGE
+    if cartilage and args.model != "thoracoscapular":
+        raise InputError("--stability", f"{CARTILAGE} (the cartilage holds the joint force) is only for --model "
+                         f"thoracoscapular; allowed here: {', '.join(FORMULATIONS)}")
     st = stability(args)
-    refuse_inapplicable(args, applies(st), f"--model {args.model} --stability {st.name}")
+    refuse_inapplicable(args, applies(st, cartilage), f"--model {args.model} --stability "
+                        f"{CARTILAGE if cartilage else st.name}")
     if args.model == "thoracoscapular":
-        return recruit_osim.run(args, st)
+        return recruit_osim.run(args, st, cartilage)
     if args.path == "convex" and not REGISTRY[st.name].has_convex(two_d=args.model == "2d"):
         raise InputError("--path", f"{st.name} has no convex path in {args.model.upper()}; use auto or nonlinear")
     solve, (x_key, x_label, peak_key) = _recruit_2d(args, st) if args.model == "2d" else _recruit_3d(args, st)

@@ -12,8 +12,9 @@ from pathlib import Path
 import numpy as np
 
 from .._version import __version__
+from ..core import checks
 from ..errors import InputError
-from ..stability.formulations import Stability
+from ..stability.formulations import CARTILAGE, Stability
 from . import interrupts, options
 from .applies import Applies
 
@@ -45,7 +46,8 @@ def add_arguments(rc) -> None:
                     "the 3D glenoid cap under each frame's GH force, its head of the model's radius; adds the head's "
                     "translation, contact area, peak pressure and centroid per frame, centroid_path.png and "
                     "pressure.gif")
-    rc.add_argument("--fields", action="store_true", help="thoracoscapular with --contact: also ParaView files "
+    rc.add_argument("--fields", action="store_true", help="thoracoscapular with --contact or --stability contact: "
+                    "also ParaView files "
                     "(OUT/fields.pvd, OUT/fields/*.vtu: the deformed cap per frame)")
 
 
@@ -54,6 +56,24 @@ APPLIES = {"osim": _OSIM, "body_weight": _OSIM, "reserve_rule": _OSIM, "cache": 
            "contact": _OSIM, "fields": Applies(lambda a: _OSIM.when(a) and a.contact,
                                                "--model thoracoscapular with --contact (the cartilage's fields)")}
 """What the options of ``add_arguments`` are for (``applies``; ``recruit`` refuses them elsewhere)."""
+U_RANGE = (0.0, 1e6)
+"""The cartilage's weight on the squared translation (per mm^2)."""
+
+
+def applies_to_cartilage() -> dict[str, Applies]:
+    """What ``recruit``'s options are for with ``--stability contact`` (over the others' rules).
+
+    Returns
+    -------
+    dict of str to Applies
+        ``--u`` applies (the weight on the head's translation); ``--scale``, ``--path`` and
+        ``--contact`` do not (no perimeter, one solution path, the cap always solved);
+        ``--fields`` does.
+    """
+    return {"u": _OSIM, "scale": Applies(lambda a: False, "the formulations with a perimeter"),
+            "path": Applies(lambda a: False, "Hasan et al. 2025's formulations (the cartilage's has one path)"),
+            "contact": Applies(lambda a: False, "the other formulations (--stability contact always solves the cap)"),
+            "fields": _OSIM}
 
 
 def _progress(label: str):
@@ -118,7 +138,7 @@ def versions() -> dict:
             "opensim": str(opensim_package().__version__)}
 
 
-def run(args, st: Stability) -> int:
+def run(args, st: Stability, cartilage: bool = False) -> int:
     from ..io.files import write_json, write_table
     from ..io.result_folder import ResultFolder
     from ..osim.glenoid import head_to_glenoid_m
@@ -130,15 +150,21 @@ def run(args, st: Stability) -> int:
     if args.path == "convex" and not REGISTRY[st.name].has_convex(two_d=False):
         raise InputError("--path", f"{st.name} has no convex path on a 3D model; use auto or nonlinear")
     check_inputs(st, bw)
+    u = checks.number("--u", 0.0 if args.u is None else args.u, low=U_RANGE[0], high=U_RANGE[1]) if cartilage else 0.0
+    name = CARTILAGE if cartilage else st.name
     if task is not None:
         st = thoracoscapular_stability(st)
     options.require_plotting()
     t0 = time.perf_counter()
     maps, cache_file, built = motion_maps(model, motion, args.cache, args.rebuild_cache)
     maps_s = time.perf_counter() - t0
-    res = recruit(maps, st, bw, rule, path=solve_path(st) if args.path == "auto" else args.path)
-    table = res.table()
-    contact = _contact(table, model) if args.contact else None
+    if cartilage:
+        res, contact = _two_way(maps, st, bw, rule, model, u)
+        table = res.table()
+    else:
+        res = recruit(maps, st, bw, rule, path=solve_path(st) if args.path == "auto" else args.path)
+        table = res.table()
+        contact = _contact(table, model) if args.contact else None
     meas = None
     if task is not None:
         from ..shoulder3d.orthoload import measured
@@ -151,19 +177,19 @@ def run(args, st: Stability) -> int:
                     maps_from_cache=built is None, timings_s={"maps": maps_s, **res.timings},
                     stability_parameters=st.__dict__, versions=versions())
         if contact is not None:
-            meta.update(contact=_contact_meta(contact, table))
-            _contact_outputs(staging, contact, args.fields)
+            meta.update(contact=dict(_contact_meta(contact, table), coupling="two-way" if cartilage else "one-way"))
+            _contact_outputs(staging, contact, args.fields, "two-way" if cartilage else "one-way")
         write_json(staging / "recruit.json", meta)
-        _figures(staging, table, maps, st, meas, bw, float(1e3 * np.mean(head_to_glenoid_m(maps.markers))))
+        _figures(staging, table, maps, st, meas, bw, float(1e3 * np.mean(head_to_glenoid_m(maps.markers))), name)
     failed = len(res.meta["failed_frames"])
     solved = np.isfinite(table["F_GH_BW"])
     peak = f"{100 * np.max(table['F_GH_BW'][solved]):.1f} %BW" if solved.any() else "none (no frame solved)"
-    print(f"thoracoscapular recruitment ({st.name}, {maps.motion}): {maps.frames} frames, peak GH force "
+    print(f"thoracoscapular recruitment ({name}, {maps.motion}): {maps.frames} frames, peak GH force "
           f"{peak}, {failed} frames without a solution; maps "
           f"{'from the cache' if built is None else f'built in {built:.1f} s'}, solved in {res.timings['solve']:.2f} s;"
           f" written to {args.out}")
     if contact is not None:
-        _report_contact(contact, table)
+        _report_contact(contact, table, "two-way" if cartilage else "one-way")
     ok = failed == 0 and (contact is None or contact.success)
     return options.EXIT_OK if ok else options.EXIT_SOLVER
 
@@ -193,6 +219,18 @@ def _contact(table: dict, model_file):
     return response
 
 
+def _two_way(maps, st: Stability, bw: float, rule: str, model_file, u: float):
+    """The recruitment with the cartilage as its formulation, and the cap's response."""
+    from ..osim.glenoid import head_radius_mm
+    from ..studies.osim_contact_two_way import CouplingSettings, recruit_with_cartilage
+
+    bar = _bar(maps.frames, "recruitment with the cartilage")
+    res = recruit_with_cartilage(maps, st, bw, head_radius_mm(model_file), rule, settings=CouplingSettings(u=u),
+                                 on_frame=lambda frame: bar.update(1))
+    bar.close()
+    return res, res.parts["cartilage"]
+
+
 def _bar(n: int, label: str):
     from tqdm import tqdm
 
@@ -214,13 +252,13 @@ def _contact_meta(contact, table: dict) -> dict:
             "solve_s": None if contact.sweep is None else contact.sweep.timings["solve"]}
 
 
-def _contact_outputs(out: Path, contact, fields: bool) -> None:
+def _contact_outputs(out: Path, contact, fields: bool, coupling: str) -> None:
     from ..plotting.contact3d import animate_pressure, plot_centroid_path
 
     if contact.sweep is None or not contact.sweep.rows:
         return
     plot_centroid_path(contact.sweep.table(), contact.model.surface, out / "centroid_path.png",
-                       "contact centroid on the glenoid face (one-way)", key="time_s", key_label="time (s)")
+                       f"contact centroid on the glenoid face ({coupling})", key="time_s", key_label="time (s)")
     animate_pressure(contact.model, contact.sweep, out / "pressure.gif")
     if fields:
         from ..io.fields import write_fields
@@ -228,21 +266,21 @@ def _contact_outputs(out: Path, contact, fields: bool) -> None:
         write_fields(contact.model, contact.sweep, out)
 
 
-def _report_contact(contact, table: dict) -> None:
+def _report_contact(contact, table: dict, coupling: str) -> None:
     n = len(table["time_s"])
     solved = int(np.nansum(table["contact_converged"]))
-    line = (f"cartilage (one-way, head radius {contact.head_radius_mm:.1f} mm): {solved} of {n} frames in contact; "
+    line = (f"cartilage ({coupling}, head radius {contact.head_radius_mm:.1f} mm): {solved} of {n} frames in contact; "
             f"peak pressure {np.nanmax(table['max_pressure_MPa']):.2f} MPa, superior-inferior translation "
             f"{np.nanmin(table['translation_si_mm']):.2f} to {np.nanmax(table['translation_si_mm']):.2f} mm")
-    print(line if solved else "cartilage (one-way): no frame in contact")
+    print(line if solved else f"cartilage ({coupling}): no frame in contact")
     for k, why in contact.failures.items():
         print(f"  no contact solution at {table['time_s'][k]:.4g} s: {why}", file=sys.stderr)
 
 
-def _figures(out: Path, table, maps, st: Stability, meas, bw: float, distance_mm: float) -> None:
+def _figures(out: Path, table, maps, st: Stability, meas, bw: float, distance_mm: float, label: str) -> None:
     from ..plotting.osim import plot_activations, plot_force_direction, plot_force_magnitude
 
-    name = f"{maps.motion}, {st.name}"
+    name = f"{maps.motion}, {label}"
     plot_activations(table, maps.muscles, out / "activations.png", f"muscle activations ({name})")
     plot_force_magnitude(table, out / "force_magnitude.png", f"GH force ({name})", meas, bw)
     plot_force_direction(table, out / "force_direction.png", f"GH force direction ({name})", st, distance_mm, meas)

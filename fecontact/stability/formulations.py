@@ -34,6 +34,13 @@ import numpy as np
 from ..core import checks
 from ..errors import InputError
 
+CARTILAGE = "contact"
+"""The ninth formulation, outside the registry: the deformable glenoid cap itself holds the
+joint force (the two-way coupling of the 3D contact model with an OpenSim recruitment,
+``fecontact.studies.osim_contact_two_way``)."""
+CARTILAGE_ONE_WAY = "contact-one-way"
+"""The None formulation's joint force under the cap (the one-way coupling): the frames the
+cap cannot hold count as unsolved."""
 POLYNOMIAL = (-5.430378773797311e-12, 5.880441464447251e-09, -2.309728860559176e-06,
               3.899916118022262e-04, -0.024526120335986, 0.116047310713347, 50.915928515941545)
 

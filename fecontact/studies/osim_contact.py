@@ -32,7 +32,8 @@ CONTACT_COLUMNS = OSIM_CONTACT
 NO_FORCE = "no joint force: the recruitment has no solution at this frame"
 
 
-def subject_cap(head_radius_mm: float, base: Contact3DParameters | None = None) -> Contact3DParameters:
+def subject_cap(head_radius_mm: float, base: Contact3DParameters | None = None,
+                outline_mm: tuple[float, float] = IANNOTTI_OUTLINE_MM) -> Contact3DParameters:
     """The 3D model's parameters with the cap of a subject's head (see the module's docstring).
 
     Parameters
@@ -42,19 +43,21 @@ def subject_cap(head_radius_mm: float, base: Contact3DParameters | None = None) 
     base : Contact3DParameters, optional
         Where the material, the mesh size, the radial mismatch, the thickness and the solver
         settings come from (default: the 3D model's defaults).
+    outline_mm : tuple of 2 float, optional
+        The glenoid's height and width (mm; default Iannotti et al. 1992's mean).
 
     Returns
     -------
     Contact3DParameters
         ``base`` with the cap of that head: articular and bone radii offset as in ``base``,
-        Iannotti et al. 1992's outline, no tilt.
+        the outline, no tilt.
     """
     base = base or Contact3DParameters()
     g = base.cap
     mismatch, bone = g.articular_radius_mm - g.head_radius_mm, g.bone_radius_mm - g.head_radius_mm
     cap = replace(g, head_radius_mm=head_radius_mm, articular_radius_mm=head_radius_mm + mismatch,
-                  bone_radius_mm=head_radius_mm + bone, height_mm=IANNOTTI_OUTLINE_MM[0],
-                  width_mm=IANNOTTI_OUTLINE_MM[1], inclination_deg=0.0, version_deg=0.0)
+                  bone_radius_mm=head_radius_mm + bone, height_mm=float(outline_mm[0]),
+                  width_mm=float(outline_mm[1]), inclination_deg=0.0, version_deg=0.0)
     return replace(base, cap=cap)
 
 

@@ -76,15 +76,16 @@ def frame_stability(s: Stability, markers) -> Stability:
     return s.replace(glenoid_distance_mm=1e3 * float(head_to_glenoid_m(markers)), reserve_weight=None)
 
 
-def _solve_motion(maps: MotionMaps, s: Stability, scales, path: str):
-    """Frame by frame, each warm-started from and bounded by the previous one."""
+def _solve_motion(maps: MotionMaps, solve_one, scales):
+    """Frame by frame, each warm-started from and bounded by the previous one:
+    ``solve_one(prob, k, previous)`` solves frame k."""
     nm = maps.n_muscles
     dt = float(np.median(np.diff(maps.t))) if maps.frames > 1 else 0.0
     lower, upper = np.zeros(nm), np.ones(nm)
     frames, ranks, previous = [], [], None
     for k in range(maps.frames):
         prob, r = frame_problem(maps, k, scales, lower, upper)
-        fr = solve_frame(prob, frame_stability(s, maps.markers[k]), previous=previous, path=path)
+        fr = solve_one(prob, k, previous)
         frames.append(fr)
         ranks.append(r)
         if fr.success:
@@ -93,6 +94,27 @@ def _solve_motion(maps: MotionMaps, s: Stability, scales, path: str):
         else:                                      # no solution to chain from: the full range
             previous, lower, upper = None, np.zeros(nm), np.ones(nm)
     return frames, np.array(ranks)
+
+
+def formulation_solver(maps: MotionMaps, s: Stability, path: str):
+    """The per-frame solver of a formulation of Hasan et al. 2025 (``stability.frame``).
+
+    Parameters
+    ----------
+    maps : MotionMaps
+        The motion's maps (the markers of each frame).
+    s : Stability
+        The formulation.
+    path : {"auto", "convex", "nonlinear"}
+        How each frame is solved.
+
+    Returns
+    -------
+    callable
+        ``solve_one(prob, k, previous)`` -> the frame's ``StabilityFrame``.
+    """
+    return lambda prob, k, previous: solve_frame(prob, frame_stability(s, maps.markers[k]), previous=previous,
+                                                 path=path)
 
 
 def check_inputs(stability: Stability, body_weight_N: float) -> float:
@@ -124,7 +146,7 @@ def check_inputs(stability: Stability, body_weight_N: float) -> float:
 
 
 def recruit(maps: MotionMaps, stability: Stability, body_weight_N: float, reserve_rule: str = "joint",
-            path: str = "auto") -> StudyResult:
+            path: str = "auto", solve_one=None) -> StudyResult:
     """Recruitment over the motion of ``maps``. ``stability.reserve_weight``: the weight of
     the reserves of the glenohumeral and scapulothoracic coordinates (others 1; see
     ``reserve_weights``). ``table()``: the columns of ``recruit_columns``.
@@ -143,6 +165,9 @@ def recruit(maps: MotionMaps, stability: Stability, body_weight_N: float, reserv
         does (``position``).
     path : {"auto", "convex", "nonlinear"}
         How each frame is solved.
+    solve_one : callable, optional
+        ``solve_one(prob, k, previous)`` -> frame k's ``StabilityFrame``, in place of the
+        formulation's (``formulation_solver``): e.g. the cartilage's two-way coupling.
 
     Returns
     -------
@@ -164,7 +189,7 @@ def recruit(maps: MotionMaps, stability: Stability, body_weight_N: float, reserv
     t0 = time.perf_counter()
     w = reserve_weights(maps, heavy, reserve_rule)
     scales = np.concatenate([np.ones(maps.n_muscles), 1.0 / np.sqrt(w)])
-    frames, ranks = _solve_motion(maps, stability, scales, path)
+    frames, ranks = _solve_motion(maps, solve_one or formulation_solver(maps, stability, path), scales)
     table = recruit_columns(maps, frames, body_weight_N)
     table["rank"] = ranks.astype(float)
     meta = {"model": maps.model, "motion": maps.motion, "stability": stability.name, "u": stability.u,
