@@ -4,6 +4,7 @@ against the in vivo forces, and the 2D formulations coupled with articular conta
 from __future__ import annotations
 
 from ..errors import InputError
+from ..stability.formulations import CARTILAGE
 from ..stability.registry import FORMULATIONS
 from . import options, outputs, uncertainty
 from .applies import Applies, for_values, refuse_inapplicable, remember_defaults
@@ -46,7 +47,9 @@ def add(sub) -> None:
     st.add_argument("--every", type=options.whole_number(1, MAX_EVERY), default=1, metavar="N",
                     help=f"stability: every N-th frame, 1 to {MAX_EVERY} (default 1)")
     st.add_argument("--formulations", default=",".join(FORMULATIONS), metavar="A,B",
-                    help="coupling: formulations (default all)")
+                    help="coupling: formulations (default all); stability --model thoracoscapular: also "
+                    f"{CARTILAGE} (two-way: the 3D glenoid cap holds the joint force) and {CARTILAGE}-one-way (the "
+                    "None formulation's force under the cap), both run by default")
     uncertainty.add_arguments(st)
     options.add_output(st, required=False)
     st.set_defaults(run=run)
@@ -76,7 +79,9 @@ APPLIES = {
     "every": Applies(lambda a: a.name == "stability" and a.model != "thoracoscapular", "study stability --model 3d"),
     "cache": Applies(lambda a: a.name in ("stability", "uncertainty") and a.model == "thoracoscapular",
                      "study stability and uncertainty with --model thoracoscapular"),
-    "formulations": _studies("coupling"), "model": _studies("stability", "uncertainty"),
+    "formulations": Applies(lambda a: a.name == "coupling" or (a.name == "stability" and a.model == "thoracoscapular"),
+                            "study coupling and study stability --model thoracoscapular"),
+    "model": _studies("stability", "uncertainty"),
     "formulation": _FORMULATION, "task": _FORMULATION,
     **{k: _studies("uncertainty") for k in _UNCERTAINTY_ONLY},
 }
@@ -163,12 +168,18 @@ def _stability_thoracoscapular(args) -> int:
 
     tasks = options.name_list("--tasks", args.tasks, TASKS)        # --every, --config: refused by APPLIES
     options.require_plotting()
+    from ..osim.glenoid import head_radius_mm
+    from ..studies.osim_stability import STUDY_FORMULATIONS
+
+    given = args.formulations != ",".join(FORMULATIONS)
+    names = options.name_list("--formulations", args.formulations, STUDY_FORMULATIONS) if given else STUDY_FORMULATIONS
     maps = {t: motion_maps(model_path(t), motion_path(t), args.cache, False)[0] for t in tasks}
 
     def echo(task, label, row):
         print(f"  {task:9s} {label:24s} RMSE {row['rmse_BW_pct']:6.1f} %BW, {row['task_s']:5.2f} s", flush=True)
     with ResultFolder(args.out, outputs.osim_stability_files(), args.force) as staging:
-        res = run_osim_study(maps.get, published, tuple(tasks), not args.no_sensitivity, on_run=echo)
+        res = run_osim_study(maps.get, published, tuple(tasks), not args.no_sensitivity, tuple(names), on_run=echo,
+                             head_radius_of=lambda t: head_radius_mm(model_path(t)))
         d_mm = float(1e3 * np.mean([head_to_glenoid_m(m.markers).mean() for m in maps.values()]))
         outputs.save_osim_stability_study(staging, res, d_mm)
     for t, r in outputs.best_rows(res.parts["rows"], tasks).items():

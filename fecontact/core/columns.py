@@ -193,6 +193,14 @@ _COLUMNS = [
     Column("agree_direction_max_deg", "deg", "largest angle between fecontact's and the published force"),
     Column("objective_ratio_median", "1", "median of fecontact's objective over the published solution's"),
     Column("published_infeasible_frames", "1", "frames where the published solution breaks its formulation"),
+    Column("translation_si_range_mm", "mm", "range (max - min) of translation_si_mm over the frames in contact of a "
+           "raise (in vivo: about 2.5 mm)"),
+    Column("translation_ap_range_mm", "mm", "range of translation_ap_mm over the frames in contact of a raise (in "
+           "vivo: about 6.0 mm)"),
+    Column("translation_max_mm", "mm", "largest translation of the head across the glenoid face (superior and "
+           "anterior together) over the frames in contact"),
+    Column("max_contact_area_mm2", "mm^2", "largest contact_area_mm2 over the frames in contact"),
+    Column("contact_frames", "1", "frames the cap holds (NaN where the formulation was not seen by the cap)"),
     Column("measured_BW_pct", "%BW", "in vivo GH force magnitude"),
     Column("measured_direction_si", "1", "in vivo direction_si"),
     Column("measured_direction_ap", "1", "in vivo direction_ap"),
@@ -218,7 +226,8 @@ _COLUMNS = [
     Column("sample_worker", "1", "the Dask worker that ran the sample"),
     Column("peak_F_GH_N", "N", "largest F_GH_N over a sample's converged angles"),
     Column("peak_F_MD_N", "N", "largest F_MD_N over a sample's converged angles"),
-    Column("peak_pressure_MPa", "MPa", "largest max_pressure_MPa over a sample's converged angles"),
+    Column("peak_pressure_MPa", "MPa", "largest max_pressure_MPa over the converged angles of a sample, or over the "
+           "frames in contact of a raise"),
     Column("contact_angle_range_deg", "deg", "range (max - min) of the contact angle over a sample's angles"),
     Column("unsolved_angles", "1", "angles of a sample without a converged solution"),
     Column("translation_si_<angle>_mm", "mm", "translation_si_mm at the named abduction angle (30, 90, 150 deg)"),
@@ -376,7 +385,8 @@ OUTPUTS: dict[str, Output] = {o.key: o for o in [
             "max_over_BW_pct", "max_under_BW_pct", "peak_BW_pct", "measured_peak_BW_pct", "direction_error_deg",
             "mean_direction_si", "mean_direction_ap", "measured_mean_direction_si", "measured_mean_direction_ap",
             "agree_median_pct", "agree_max_pct", "agree_direction_max_deg", "objective_ratio_median",
-            "published_infeasible_frames", "task_s"), FRAMES_OSIM),
+            "published_infeasible_frames", "translation_si_range_mm", "translation_ap_range_mm", "translation_max_mm",
+            "peak_pressure_MPa", "max_contact_area_mm2", "contact_frames", "task_s"), FRAMES_OSIM),
     Output("stability-frames", "frames_<task>.csv", "fecontact study stability (either model)",
            ("time_s", "measured_BW_pct", "measured_direction_si", "measured_direction_ap", "<variant>_BW_pct",
             "<variant>_direction_si", "<variant>_direction_ap")),

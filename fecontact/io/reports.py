@@ -220,14 +220,17 @@ def osim_stability_markdown(rows) -> str:
         A markdown table.
     """
     from ..stability.formulations import Stability  # the stability family only where reported
+    from ..stability.registry import FORMULATIONS
     from ..studies.stability_study import label_of
 
     lines = ["| task | formulation | RMSE (%BW) | published RMSE | max over / under (%BW) | peak / measured (%BW) | "
              "direction error (deg) | vs published: median / max (%) | direction (deg) | objective ratio | "
              "published infeasible frames | s |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    rows = list(rows)
     for r in rows:
-        label = label_of(Stability(r["formulation"], u=r["u"], scale=r["scale"]))
+        label = (r["formulation"] if r["formulation"] not in FORMULATIONS
+                 else label_of(Stability(r["formulation"], u=r["u"], scale=r["scale"])))
         lines.append(f"| {r['task']} | {label} | {r['rmse_BW_pct']:.1f} | "
                      f"{_maybe(r['published_rmse_BW_pct'], '.1f')} | {r['max_over_BW_pct']:+.1f} / "
                      f"{r['max_under_BW_pct']:+.1f} | {r['peak_BW_pct']:.0f} / "
@@ -235,6 +238,24 @@ def osim_stability_markdown(rows) -> str:
                      f"{_maybe(r['agree_median_pct'], '.2f')} / {_maybe(r['agree_max_pct'], '.2f')} | "
                      f"{_maybe(r['agree_direction_max_deg'], '.2f')} | {_maybe(r['objective_ratio_median'], '.5f')} | "
                      f"{_maybe(r['published_infeasible_frames'], '.0f')} | {r['task_s']:.2f} |")
+    return "\n".join(lines) + "\n" + _cartilage_markdown(rows)
+
+
+def _cartilage_markdown(rows) -> str:
+    """What the cartilage says of the rows it saw: frames in contact, the head's translation
+    ranges (in vivo: 2.5 mm superior-inferior, 6.0 mm anterior-posterior), peak pressure and
+    contact area."""
+    seen = [r for r in rows if np.isfinite(r.get("contact_frames", np.nan))]
+    if not seen:
+        return ""
+    lines = ["", "| task | formulation | frames in contact | SI range (mm) | AP range (mm) | largest translation "
+             "(mm) | peak pressure (MPa) | largest contact area (mm^2) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in seen:
+        lines.append(f"| {r['task']} | {r['formulation']} | {r['contact_frames']:.0f} of {r['frames']:.0f} | "
+                     f"{_maybe(r['translation_si_range_mm'], '.2f')} | {_maybe(r['translation_ap_range_mm'], '.2f')} | "
+                     f"{_maybe(r['translation_max_mm'], '.2f')} | {_maybe(r['peak_pressure_MPa'], '.1f')} | "
+                     f"{_maybe(r['max_contact_area_mm2'], '.0f')} |")
     return "\n".join(lines) + "\n"
 
 

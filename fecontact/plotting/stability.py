@@ -7,11 +7,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.muscles import MUSCLES
-from ..stability.formulations import Stability
+from ..stability.formulations import CARTILAGE, CARTILAGE_ONE_WAY, Stability
 from ..stability.registry import FORMULATIONS, PERIMETERS, REGISTRY, perimeter
 from .shoulder import _save, muscles_and_joint, plt
 
-COLORS = dict(zip(FORMULATIONS, plt.get_cmap("tab10")(np.arange(10))))
+SHOWN = (*FORMULATIONS, CARTILAGE, CARTILAGE_ONE_WAY)
+"""What the figures draw: the eight formulations, then the cartilage's two rows."""
+COLORS = dict(zip(SHOWN, plt.get_cmap("tab10")(np.arange(10))))
 
 
 def draw_perimeters(ax, distance_mm: float, names=PERIMETERS, scale: float = 1.0) -> None:
@@ -58,7 +60,7 @@ def _draw_magnitudes(axes, tables: dict, meas_all: dict, body_weight_N: float) -
     for ax, (task, runs) in zip(axes, tables.items()):
         meas = meas_all[task]
         ax.plot(meas.t, 100 * meas.magnitude / body_weight_N, "k-", lw=2.5, label="in vivo (S8R)")
-        for name in FORMULATIONS:
+        for name in SHOWN:
             if name in runs:
                 ax.plot(runs[name]["time_s"], 100 * body_weights(runs[name]), color=COLORS[name], lw=1, label=name)
         ax.set(title=f"{task} raise", xlabel="time (s)", ylabel="GH force (%BW)")
@@ -134,10 +136,10 @@ def plot_errors(rows, path) -> None:
 def _draw_errors(ax, rows) -> None:
     tasks = list(dict.fromkeys(r["task"] for r in rows))
     base = [r for r in rows if r["u"] == 3.0 and r["scale"] == 1.0]
-    width = 0.8 / len(FORMULATIONS)
-    for j, name in enumerate(FORMULATIONS):
+    width = 0.8 / len(SHOWN)
+    for j, name in enumerate(SHOWN):
         sel = [next((r for r in base if r["task"] == t and r["formulation"] == name), None) for t in tasks]
-        x = np.arange(len(tasks)) + (j - len(FORMULATIONS) / 2 + 0.5) * width
+        x = np.arange(len(tasks)) + (j - len(SHOWN) / 2 + 0.5) * width
         over = [r["max_over_BW_pct"] if r else np.nan for r in sel]
         under = [r["max_under_BW_pct"] if r else np.nan for r in sel]
         ax.bar(x, over, width, color=COLORS[name], alpha=0.5)
@@ -167,8 +169,9 @@ def plot_directions(runs: dict, meas, path, title: str, distance_mm: float) -> N
     distance_mm : float
         The head-centre-to-glenoid distance, in mm, that turns directions into points.
     """
-    names = [n for n in FORMULATIONS if n in runs]
-    fig, axes = plt.subplots(2, 4, figsize=(16, 8), constrained_layout=True)
+    names = [n for n in SHOWN if n in runs]
+    columns = max(4, (len(names) + 1) // 2)
+    fig, axes = plt.subplots(2, columns, figsize=(4 * columns, 8), constrained_layout=True)
     d_ref = meas.direction * distance_mm
     for ax, name in zip(axes.flat, names):
         t = runs[name]

@@ -19,12 +19,21 @@ from ..osim.recruitment import reserve_weights
 from ..osim.tasks import CURVE_GEOMETRY, PUBLISHED_RMSE_BW_PCT, RESERVE_RULE, PublishedSolution, variant_key
 from ..result import StudyResult
 from ..shoulder3d.orthoload import BODY_WEIGHT_N, measured
-from ..stability.formulations import Stability
+from ..stability.formulations import CARTILAGE, CARTILAGE_ONE_WAY, Stability
 from ..stability.registry import FORMULATIONS, formulation
 from .osim_recruit import frame_stability, recruit
 from .stability_study import label_of, magnitude_errors, variants
 
 OSIM_COLUMNS = list(OUTPUTS["stability-summary-thoracoscapular"].columns)
+ONE_WAY = CARTILAGE_ONE_WAY
+"""The row of the None formulation's force under the cap (the one-way coupling)."""
+CARTILAGE_ROWS = (CARTILAGE, ONE_WAY)
+"""The cartilage's rows beside the eight formulations: two-way, then one-way."""
+STUDY_FORMULATIONS = tuple(FORMULATIONS) + CARTILAGE_ROWS
+"""What the thoracoscapular study runs by default."""
+TRANSLATION_BANDS_MM = {"superior-inferior": 2.5, "anterior-posterior": 6.0}
+"""The in vivo ranges of the head's translation during raises the cartilage's rows are read
+against (Graichen et al. 2000, Giphart et al. 2013, Massimini et al. 2012)."""
 
 
 def thoracoscapular_stability(st: Stability) -> Stability:
@@ -196,8 +205,122 @@ def agreement(table, maps: MotionMaps, st: Stability, pub: PublishedSolution | N
                            float(np.nanmedian(ratio)), published_infeasible(maps, st, x_pub))))
 
 
+def cartilage_row(table: dict, response) -> dict:
+    """What the cartilage says of a raise: the head's translation ranges, the peak pressure,
+    the contact area and the frames in contact.
+
+    Parameters
+    ----------
+    table : dict
+        A recruitment's per-frame table with the cap's columns (``OSIM_CONTACT``).
+    response : CartilageResponse or None
+        The cap's response (None: the formulation was not seen by the cap; every entry NaN).
+
+    Returns
+    -------
+    dict
+        ``translation_si_range_mm``, ``translation_ap_range_mm`` (max - min over the frames
+        in contact, against the in vivo bands ``TRANSLATION_BANDS_MM``),
+        ``translation_max_mm`` (the largest across the glenoid face), ``peak_pressure_MPa``,
+        ``max_contact_area_mm2`` and ``contact_frames``.
+    """
+    keys = ("translation_si_range_mm", "translation_ap_range_mm", "translation_max_mm", "peak_pressure_MPa",
+            "max_contact_area_mm2", "contact_frames")
+    if response is None:
+        return dict.fromkeys(keys, np.nan)
+    held = table["contact_converged"] > 0
+    if not held.any():
+        return dict(dict.fromkeys(keys, np.nan), contact_frames=0)
+    si, ap = table["translation_si_mm"][held], table["translation_ap_mm"][held]
+    return dict(zip(keys, (float(np.ptp(si)), float(np.ptp(ap)), float(np.max(np.hypot(si, ap))),
+                           float(np.max(table["max_pressure_MPa"][held])),
+                           float(np.max(table["contact_area_mm2"][held])), int(held.sum()))))
+
+
+def one_way(table: dict, head_radius_mm: float, on_frame=None):
+    """A formulation's solution as the cartilage sees it (one-way): its table with the cap's
+    columns, the frames the cap cannot hold marked unsolved.
+
+    Parameters
+    ----------
+    table : dict
+        The recruitment's per-frame table.
+    head_radius_mm : float
+        The subject's head radius (mm).
+    on_frame : callable, optional
+        ``on_frame(row)`` after each solved frame.
+
+    Returns
+    -------
+    table : dict
+        A copy with the cap's columns; ``success`` 0 and the force NaN where the cap holds
+        no solution.
+    response : CartilageResponse
+        The cap's response.
+    """
+    from .osim_contact import cartilage_response
+
+    response = cartilage_response(table, head_radius_mm, on_frame=on_frame)
+    out = {k: np.array(v, dtype=float, copy=True) for k, v in table.items()}
+    out.update(response.columns)
+    lost = out["contact_converged"] == 0
+    out["success"] = np.where(lost, 0.0, out["success"])
+    for k in out:
+        if k.startswith("F_GH") or k.startswith("direction") or k == "r_sc":
+            out[k] = np.where(lost, np.nan, out[k])
+    return out, response
+
+
+def _cartilage_runs(maps, head_radius_mm, names, none_table):
+    """(label, table, response) of the cartilage's rows: two-way and one-way (under None)."""
+    from .osim_contact_two_way import recruit_with_cartilage
+
+    if CARTILAGE in names:
+        res = recruit_with_cartilage(maps, Stability("none"), BODY_WEIGHT_N, head_radius_mm, RESERVE_RULE)
+        yield CARTILAGE, res.table(), res.parts["cartilage"]
+    if ONE_WAY in names:
+        table = none_table()
+        yield (ONE_WAY, *one_way(table, head_radius_mm))
+
+
+def _study_task(task: str, maps: MotionMaps, meas, published_of, sensitivity: bool, names, head_radius_mm,
+                on_run):
+    """The rows and per-frame tables of one task: the formulations, then the cartilage's."""
+    rows: list[dict] = []
+    tables: dict[str, dict] = {}
+
+    def record(label: str, st: Stability, table: dict, t0: float, response=None, published=True):
+        row = {"task": task, "formulation": label if label in CARTILAGE_ROWS else st.name, "u": st.u,
+               "scale": st.scale}
+        row.update(in_vivo(table, meas, BODY_WEIGHT_N))
+        row["published_rmse_BW_pct"] = (PUBLISHED_RMSE_BW_PCT[task].get(st.name, np.nan)
+                                        if published and label == st.name else np.nan)
+        pub = published_of(variant_key(st.name, st.u, st.scale), task) if published else None
+        row.update(agreement(table, maps, st, pub))
+        row.update(cartilage_row(table, response))
+        row["task_s"] = time.perf_counter() - t0
+        tables[label] = table
+        rows.append(row)
+        if on_run:
+            on_run(task, label, row)
+
+    for base in variants(sensitivity, tuple(n for n in names if n not in CARTILAGE_ROWS)):
+        st = thoracoscapular_stability(base)
+        t0 = time.perf_counter()
+        record(label_of(base), st, recruit(maps, st, BODY_WEIGHT_N, RESERVE_RULE, path=solve_path(st)).table(), t0)
+
+    def none_table():
+        return tables.get("none") or recruit(maps, thoracoscapular_stability(Stability("none")), BODY_WEIGHT_N,
+                                             RESERVE_RULE).table()
+    t0 = time.perf_counter()
+    for label, table, response in _cartilage_runs(maps, head_radius_mm, names, none_table):
+        record(label, Stability("none"), table, t0, response, published=False)
+        t0 = time.perf_counter()
+    return rows, tables
+
+
 def run_osim_study(maps_of, published_of, tasks, sensitivity: bool = True, formulations=FORMULATIONS,
-                   on_run=None) -> StudyResult:
+                   on_run=None, head_radius_of=None) -> StudyResult:
     """Every formulation on the thoracoscapular model, against the in vivo force and the
     published solutions.
 
@@ -215,6 +338,10 @@ def run_osim_study(maps_of, published_of, tasks, sensitivity: bool = True, formu
         The formulations' names (default: every one).
     on_run : callable, optional
         ``on_run(task, label, row)`` after each run.
+    head_radius_of : callable, optional
+        ``head_radius_of(task)`` -> the subject's head radius (mm); needed where
+        ``formulations`` holds the cartilage's: ``CARTILAGE`` (two-way, the cap holds the
+        joint force) or ``ONE_WAY`` (the None formulation's force under the cap).
 
     Returns
     -------
@@ -226,24 +353,16 @@ def run_osim_study(maps_of, published_of, tasks, sensitivity: bool = True, formu
     rows: list[dict] = []
     tables: dict[str, dict] = {}
     meas_all: dict = {}
+    names = tuple(formulations)
+    if any(n in CARTILAGE_ROWS for n in names) and head_radius_of is None:
+        raise ValueError("the cartilage's rows need head_radius_of")
     for task in tasks:
         maps = maps_of(task)
-        meas_all[task], tables[task] = measured(task, maps.t), {}
-        for base in variants(sensitivity, formulations):
-            st = thoracoscapular_stability(base)
-            t0 = time.perf_counter()
-            table = recruit(maps, st, BODY_WEIGHT_N, RESERVE_RULE, path=solve_path(st)).table()
-            label = label_of(base)
-            tables[task][label] = table
-            row = {"task": task, "formulation": st.name, "u": st.u, "scale": st.scale}
-            row.update(in_vivo(table, meas_all[task], BODY_WEIGHT_N))
-            row["published_rmse_BW_pct"] = (PUBLISHED_RMSE_BW_PCT[task].get(st.name, np.nan)
-                                            if label == st.name else np.nan)
-            row.update(agreement(table, maps, st, published_of(variant_key(st.name, st.u, st.scale), task)))
-            row["task_s"] = time.perf_counter() - t0
-            rows.append(row)
-            if on_run:
-                on_run(task, label, row)
+        meas_all[task] = measured(task, maps.t)
+        radius = head_radius_of(task) if head_radius_of else None
+        task_rows, tables[task] = _study_task(task, maps, meas_all[task], published_of, sensitivity, names, radius,
+                                              on_run)
+        rows += task_rows
     solved = all(r["solved"] == r["frames"] for r in rows)
     meta = {"tasks": list(tasks), "body_weight_N": BODY_WEIGHT_N, "sensitivity": sensitivity,
             "reserve_rule": RESERVE_RULE, "curve_geometry": CURVE_GEOMETRY}
