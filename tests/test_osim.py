@@ -322,6 +322,34 @@ def test_recruit_contact_one_way_on_a_short_raise(cache_dir, tmp_path, capsys):
 
 
 @pytest.mark.slow
+def test_recruit_with_the_cartilage_two_way_on_a_short_raise(cache_dir, tmp_path, capsys):
+    """--stability contact on the first 16 frames of the posterior raise: every frame solved
+    with the joint force the cap's, the accelerations matched as every formulation matches
+    them (the same residual as None's), the activation bounds chained, and the cap's
+    columns, figures and fields."""
+    motion = str(_motion(tmp_path, rows=16))
+    common = ["recruit", "--model", "thoracoscapular", "--osim", str(model_path("posterior")), "--motion", motion,
+              "--body-weight", "830", "--cache", str(cache_dir)]
+    assert main([*common, "--stability", "none", "--out", str(tmp_path / "none")]) == 0
+    code = main([*common, "--stability", "contact", "--fields", "--out", str(tmp_path / "two")])
+    meta = json.loads((tmp_path / "two" / "recruit.json").read_text())
+    assert code == 0, meta["contact"]["frames_without_contact"]
+    t, none = read_table(tmp_path / "two" / "recruit.csv"), read_table(tmp_path / "none" / "recruit.csv")
+    assert meta["stability"] == "contact" and meta["contact"]["coupling"] == "two-way" and meta["u"] == 0.0
+    assert meta["force_gap_max"] <= 1e-6 and np.all(t["contact_converged"] == 1.0) and np.all(t["success"] == 1.0)
+    assert np.allclose(t["acc_residual"], none["acc_residual"], rtol=1e-5, atol=1e-8)
+    a = np.column_stack([t[k] for k in t if k.startswith("a_")])
+    dt = float(np.median(np.diff(t["time_s"])))
+    for k in range(1, len(a)):
+        lower, upper = activation_bounds(a[k - 1], dt)
+        assert np.all(a[k] >= lower - 1e-7) and np.all(a[k] <= upper + 1e-7)
+    assert np.all(t["F_GH_compression_N"] > 0) and np.all(t["objective"] >= none["objective"] - 1e-9)
+    assert (tmp_path / "two" / "centroid_path.png").stat().st_size > 10_000
+    assert len(list((tmp_path / "two" / "fields").glob("cartilage_*.vtu"))) == 16
+    assert "cartilage (two-way" in capsys.readouterr().out
+
+
+@pytest.mark.slow
 def test_frames_without_a_solution_are_exit_3_with_the_table(maps, cache_dir, tmp_path, capsys):
     """A weight of 1e300 on the reserves leaves no frame a solution: the table is written
     (every row unsolved, NaN) and the run ends with exit 3, not an internal error."""
@@ -418,3 +446,31 @@ def test_without_opensim_the_error_names_the_install(tmp_path, capsys, monkeypat
     err = capsys.readouterr().err
     assert "pip install 'fecontact[opensim]'" in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "o").exists() and not (tmp_path / "c").exists()
+
+
+@pytest.mark.slow
+def test_the_cartilage_adapter_varies_the_cap(cache_dir, tmp_path):
+    """The uncertainty adapter of the two-way coupling on the first 16 frames of the
+    posterior raise (every 4th): a glenoid no wider than the head refused, each sample's
+    scalars finite, and a more conforming glenoid (1 mm beyond the head, not 4) holding the
+    head nearer the middle."""
+    from fecontact.errors import InputError
+    from fecontact.studies.uncertainty.adapters import ThoracoscapularCartilage, adapter
+
+    motion = _motion(tmp_path, rows=16)
+    maps, _, _ = cached_maps(model_path("posterior"), motion, lambda: build_maps(model_path("posterior"), motion),
+                             cache_dir)
+    model = adapter("thoracoscapular", formulation="contact", task="posterior", maps=maps)
+    assert isinstance(model, ThoracoscapularCartilage) and model.maps.frames == 4
+    base = model.base()["cartilage"]
+    assert base["head_radius_mm"] == pytest.approx(24.578322293452427)
+    assert base["glenoid_radius_mm"] == pytest.approx(base["head_radius_mm"] + 2.0)
+    with pytest.raises(InputError, match="glenoid_radius_mm"):
+        model.build({"cartilage": dict(base, glenoid_radius_mm=base["head_radius_mm"])})
+    out = {}
+    for extra in (1.0, 4.0):
+        sample = model.evaluate({"cartilage": dict(base, glenoid_radius_mm=base["head_radius_mm"] + extra)})
+        assert sample.converged, sample.message
+        assert all(np.isfinite(v) for v in sample.scalars.values()), sample.scalars
+        out[extra] = sample.scalars
+    assert out[1.0]["translation_max_mm"] < out[4.0]["translation_max_mm"]

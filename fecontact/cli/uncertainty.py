@@ -57,7 +57,8 @@ def add_arguments(st) -> None:
                     "skipping the samples already stored")
     st.add_argument("--example-ranges", action="store_true", help="uncertainty: print a commented ranges file")
     st.add_argument("--formulation", default=formulation, help="uncertainty, --model stability or thoracoscapular: "
-                    f"the formulation (default {formulation})")
+                    f"the formulation (default {formulation}); thoracoscapular also contact: the 3D glenoid cap holds "
+                    "the joint force (ranges of the cap's thickness, modulus, head and glenoid radii by default)")
     st.add_argument("--task", default=task, help="uncertainty, --model stability or thoracoscapular: the "
                     f"Orthoload task (default {task})")
 
@@ -113,14 +114,17 @@ def prepare(args) -> dict:
     from ..io.config import read_toml
     from ..studies.sweep import sweep_angles
     from ..studies.uncertainty import design
-    from ..studies.uncertainty.adapters import ThoracoscapularStability, adapter
+    from ..studies.uncertainty.adapters import ThoracoscapularCartilage, ThoracoscapularStability, adapter
     from ..studies.uncertainty.ranges import check_ranges, parse_ranges, problem
 
     design.check_design(args.method, args.samples, args.seed)     # before a model (or its maps) is built
     angles = sweep_angles(args.start, args.stop, args.step)
     maps, maps_file = None, None
     if args.model == "thoracoscapular":
-        _ranges_given(args, ThoracoscapularStability.default_ranges)   # before the maps are built
+        from ..stability.formulations import CARTILAGE
+
+        chosen = ThoracoscapularCartilage if args.formulation == CARTILAGE else ThoracoscapularStability
+        _ranges_given(args, chosen.default_ranges)                     # before the maps are built
         from ..osim.tasks import model_path, motion_path
         from .recruit_osim import motion_maps
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from ...core.parameter_mapping import from_mapping, to_mapping
 from ...errors import InputError
-from ...stability.formulations import Stability
+from ...stability.formulations import CARTILAGE, Stability
 
 
 @dataclass
@@ -431,6 +431,140 @@ class ThoracoscapularStability(StabilityRecruitment):
                             solved == 1.0, "" if solved == 1.0 else f"{row['frames'] - row['solved']} frames unsolved")
 
 
+class ThoracoscapularCartilage:
+    """The cartilage as the stability formulation (the two-way coupling,
+    ``studies.osim_contact_two_way``) on the thoracoscapular model, from the task's maps,
+    every ``every``-th frame: paths ``cartilage.thickness_mm``, ``cartilage.c10_MPa`` (the
+    bulk modulus scaled with it, the Poisson ratio kept), ``cartilage.head_radius_mm`` and
+    ``cartilage.glenoid_radius_mm`` (the articular face's radius of curvature) and the
+    weight ``cartilage.u`` on the translation (per mm^2); outputs the RMSE against the in
+    vivo force and what the cap says of the raise. Units: mm and MPa in the cap, SI in the
+    maps.
+
+    Parameters
+    ----------
+    maps : MotionMaps
+        The task's linear maps.
+    task : str
+        One of ``shoulder3d.orthoload.TASKS`` (default ``"lateral"``).
+    head_radius_mm : float
+        The subject's head radius (mm), the base value (``osim.glenoid.head_radius_mm``).
+    every : int
+        Keep every ``every``-th frame of the maps (default ``CARTILAGE_EVERY``).
+    """
+
+    scalars = ("rmse_BW_pct", "peak_BW_pct", "direction_error_deg", "solved_fraction", "translation_si_range_mm",
+               "translation_ap_range_mm", "translation_max_mm", "peak_pressure_MPa")
+    per_angle: tuple[str, ...] = ()
+    default_ranges = {"cartilage.thickness_mm": [1.5, 3.0], "cartilage.c10_MPa": [0.9, 3.6],
+                      "cartilage.head_radius_mm": [22.0, 27.0], "cartilage.glenoid_radius_mm": [26.0, 32.0]}
+    """Cartilage 1.5 to 3 mm thick, c10 half to twice the 3D model's, the head radii of
+    adults, and a glenoid curvature 1.5 to 5 mm beyond the head (the articular face 2 mm
+    beyond it in the base)."""
+
+    def __init__(self, maps, task: str = "lateral", head_radius_mm: float = 24.578, every: int = 0):
+        from ...contact3d.parameters import Contact3DParameters
+
+        every = every or CARTILAGE_EVERY
+        self.name, self.task, self.maps = "thoracoscapular-contact", task, maps.subset(np.arange(0, maps.frames, every))
+        base = Contact3DParameters()
+        mismatch = base.cap.articular_radius_mm - base.cap.head_radius_mm
+        self._base = {"cartilage": {"thickness_mm": base.cap.thickness_mm, "c10_MPa": base.c10_MPa,
+                                    "head_radius_mm": float(head_radius_mm),
+                                    "glenoid_radius_mm": float(head_radius_mm) + mismatch, "u": 0.0}}
+
+    def base(self) -> dict:
+        """The base parameters: the cap of the subject's head, under ``cartilage``.
+
+        Returns
+        -------
+        dict
+            The nested parameter mapping.
+        """
+        return self._base
+
+    def build(self, mapping: dict):
+        """The cap's parameters and the weight of a mapping.
+
+        Parameters
+        ----------
+        mapping : dict
+            A parameter mapping of the form of ``base()``.
+
+        Returns
+        -------
+        params : Contact3DParameters
+            The cap (meshed at the two-way coupling's size), its material.
+        head_radius_mm : float
+            The head's radius (mm).
+        u : float
+            The weight on the translation (per mm^2).
+
+        Raises
+        ------
+        InputError
+            For a value the cap does not accept (a glenoid no wider than the head).
+        """
+        from dataclasses import replace
+
+        from ...contact3d.cap_geometry import CapGeometry
+        from ...contact3d.parameters import Contact3DParameters
+        from ...core import checks
+        from ..osim_contact_two_way import MESH_MM
+
+        c = mapping["cartilage"]
+        head = checks.number("cartilage.head_radius_mm", c["head_radius_mm"], low=10.0, high=40.0)
+        glenoid = checks.number("cartilage.glenoid_radius_mm", c["glenoid_radius_mm"], low=head, low_open=True,
+                                high=head + 20.0)
+        c10 = checks.number("cartilage.c10_MPa", c["c10_MPa"], low=0.0, low_open=True, high=1e3)
+        u = checks.number("cartilage.u", c["u"], low=0.0, high=1e6)
+        base = Contact3DParameters()
+        cap = replace(base.cap, head_radius_mm=head, articular_radius_mm=glenoid,
+                      bone_radius_mm=glenoid + base.cap.bone_radius_mm - base.cap.articular_radius_mm,
+                      thickness_mm=c["thickness_mm"], mesh_size_mm=MESH_MM)
+        params = replace(base, cap=CapGeometry(**{**cap.__dict__}), c10_MPa=c10,
+                         bulk_modulus_MPa=base.bulk_modulus_MPa * c10 / base.c10_MPa)
+        return params, head, u
+
+    def evaluate(self, mapping: dict) -> SampleOutput:
+        """Recruit the frames with the sample's cap as the formulation (two-way) and compare
+        with the in vivo force.
+
+        Parameters
+        ----------
+        mapping : dict
+            A parameter mapping of the form of ``base()``.
+
+        Returns
+        -------
+        SampleOutput
+            The scalars: ``rmse_BW_pct``, ``peak_BW_pct``, ``direction_error_deg`` and
+            ``solved_fraction`` as ``ThoracoscapularStability``'s, and the cap's
+            ``translation_si_range_mm``, ``translation_ap_range_mm``, ``translation_max_mm``
+            and ``peak_pressure_MPa``; converged when every frame is solved.
+        """
+        from ...osim.tasks import RESERVE_RULE
+        from ...shoulder3d.orthoload import BODY_WEIGHT_N, measured
+        from ..osim_contact_two_way import CouplingSettings, recruit_with_cartilage
+        from ..osim_stability import cartilage_row, in_vivo
+
+        params, head, u = self.build(mapping)
+        res = recruit_with_cartilage(self.maps, Stability("none"), BODY_WEIGHT_N, head, RESERVE_RULE, params,
+                                     CouplingSettings(u=u))
+        table = res.table()
+        row = in_vivo(table, measured(self.task, self.maps.t), BODY_WEIGHT_N)
+        cap = cartilage_row(table, res.parts["cartilage"])
+        solved = row["solved"] / max(row["frames"], 1)
+        scalars = {"rmse_BW_pct": row["rmse_BW_pct"], "peak_BW_pct": row["peak_BW_pct"],
+                   "direction_error_deg": row["direction_error_deg"], "solved_fraction": solved,
+                   **{k: float(cap[k]) for k in self.scalars[4:]}}
+        return SampleOutput({}, scalars, solved == 1.0,
+                            "" if solved == 1.0 else f"{row['frames'] - row['solved']} frames unsolved")
+
+
+CARTILAGE_EVERY = 4
+"""The cartilage adapter's default frame step: a sample of the lateral raise solves 51 of its
+201 frames (about a minute on one core)."""
 MODELS = ("ac", "bs", "algebraic", "ishigami", "stability", "thoracoscapular")
 MODELS_2D = ("ac", "bs", "algebraic")
 """The models swept over the abduction angles (--from, --to, --step) with the 2D parameters."""
@@ -461,8 +595,8 @@ def adapter(model: str, angles=None, params=None, fe=None, formulation: str = "c
     Returns
     -------
     Adapter
-        ``Shoulder2D``, ``Ishigami``, ``StabilityRecruitment`` or
-        ``ThoracoscapularStability``.
+        ``Shoulder2D``, ``Ishigami``, ``StabilityRecruitment``, ``ThoracoscapularStability``
+        or, for the formulation ``contact``, ``ThoracoscapularCartilage``.
 
     Raises
     ------
@@ -480,5 +614,10 @@ def adapter(model: str, angles=None, params=None, fe=None, formulation: str = "c
     if model == "thoracoscapular":
         if maps is None:
             raise ValueError("the thoracoscapular adapter needs the task's maps")
+        if formulation == CARTILAGE:
+            from ...osim.glenoid import head_radius_mm
+            from ...osim.tasks import model_path
+
+            return ThoracoscapularCartilage(maps, task, head_radius_mm(model_path(task)))
         return ThoracoscapularStability(maps, formulation, task)
     raise InputError("model", f"{model!r} is not one of {', '.join(MODELS)}")
