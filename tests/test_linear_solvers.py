@@ -49,6 +49,18 @@ def test_pardiso_reuses_its_analysis_until_the_pattern_changes():
 
 
 @needs_pardiso
+def test_pardiso_solves_several_right_hand_sides_itself(monkeypatch):
+    """Four right-hand sides at once (the held head's condensation): PARDISO's answer, not
+    SuperLU's rescue of a wrongly ordered one (a C-ordered block came back with errors of
+    order one)."""
+    a, _ = random_system()
+    b = np.random.default_rng(4).normal(size=(a.shape[0], 4))
+    monkeypatch.setattr(SuperLU, "solve", lambda self, k, rhs: pytest.fail("PARDISO's answer was redone"))
+    x = Pardiso().solve(a, b)
+    assert x.shape == b.shape and np.abs(a @ x - b).max() < 1e-10 * np.abs(b).max()
+
+
+@needs_pardiso
 @pytest.mark.parametrize("error", [1e-6, 1e-3])
 def test_an_inaccurate_pardiso_answer_is_redone_by_superlu(monkeypatch, error):
     """A PARDISO answer whose residual exceeds REFINE_LIMIT (1e-8) of the right-hand side

@@ -117,7 +117,8 @@ class Pardiso:
 
     def solve(self, k: sp.csr_matrix, b: np.ndarray) -> np.ndarray:
         """Solve K x = b; the analysis is redone only when K's pattern changes, and SuperLU
-        redoes a solve PARDISO leaves inaccurate.
+        redoes a solve PARDISO leaves inaccurate. Several right-hand sides (the columns of a
+        2D ``b``) go to PARDISO in column-major order, as it reads them.
 
 
         Parameters
@@ -140,7 +141,7 @@ class Pardiso:
             self._analyse(k)
         self._solver.set_phase(23)
         try:
-            x = self._solver._call_pardiso(k, np.ascontiguousarray(b, dtype=float))
+            x = self._solver._call_pardiso(k, np.asfortranarray(b, dtype=float))   # columns contiguous
         except Exception:  # noqa: BLE001 - a PARDISO error code (e.g. a zero pivot): SuperLU says why
             return SuperLU().solve(k, b)
         scale = max(float(np.abs(b).max(initial=0.0)), 1e-300)
