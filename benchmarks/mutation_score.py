@@ -37,6 +37,7 @@ MAPS = ["tests/test_maps_cache.py"]
 STUDY = ["tests/test_uncertainty.py", "tests/test_uncertainty_folder.py", "-m", "not slow"]
 HOSTILE = ["tests/test_hardening2.py", "tests/test_result_folder.py"]
 FRAME = ["tests/test_stability.py::test_a_frame_without_a_solution_has_the_unknowns_of_a_solved_one"]
+TWO_WAY = ["tests/test_osim_contact_two_way.py", "-m", "not slow"]
 
 # (name, file, the line as it is, the mutant, tests)
 MUTANTS = [
@@ -207,6 +208,18 @@ MUTANTS = [
      "            except OSError:\n                raise\n        return len(text)", HOSTILE),
     ("the curve's cavity checked for every formulation", "fecontact/stability/formulations.py",
      'if self.name == "curve" and self.curve_centre_mm', "if self.curve_centre_mm", HOSTILE),
+    ("two-way: the condensed stiffness's sign", "fecontact/contact3d/held_head.py",
+     "return CapLinearisation(u, u[self.head].copy(), load, k_hh - k_hf @ sol[:, 1:],",
+     "return CapLinearisation(u, u[self.head].copy(), load, k_hh + k_hf @ sol[:, 1:],", TWO_WAY),
+    ("two-way: the compression pulls the head out", "fecontact/studies/osim_contact_two_way.py",
+     "Lx = np.outer(f[0], prob.V[0]) + np.outer(f[1], prob.V[1]) - np.outer(f[2], prob.Cc)",
+     "Lx = np.outer(f[0], prob.V[0]) + np.outer(f[1], prob.V[1]) + np.outer(f[2], prob.Cc)", TWO_WAY),
+    ("two-way: a frame ends with the force 1 % off the cap's and the cartilage out of balance", "fecontact/studies/osim_contact_two_way.py",
+     "if gap <= self.settings.force_rtol and new.free_residual_N <= self.held.atol:",
+     "if gap <= 1e-2:", TWO_WAY),
+    ("pardiso: right-hand sides in row-major order", "fecontact/fe/linear_solvers.py",
+     "x = self._solver._call_pardiso(k, np.asfortranarray(b, dtype=float))",
+     "x = self._solver._call_pardiso(k, np.ascontiguousarray(b, dtype=float))", SOLVERS),
 ]
 
 

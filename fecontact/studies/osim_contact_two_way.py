@@ -28,11 +28,13 @@ indentation) plays the part of the penalty formulations: as u grows the head is 
 glenoid's middle and the force turns to the glenoid's axis, the Point formulation.
 
 The muscle paths do not follow the head's translation (the maps are the OpenSim model's at
-the recorded pose). The error this leaves is bounded in ``path_error_bound``: with the
-head translated by |d| relative to the scapula, a muscle's line from its last point on the
-humerus (or its wrap on the head, which moves with it) to its first point off it turns by
-at most |d| / l, l that segment's length; the contact force passes through the translated
-centre, so the moments about it are unchanged to that order.
+the recorded pose). The error this leaves: with the humerus translated by |d| on the
+scapula, a muscle's segment from its last point on the humerus (a wrap on the head moves
+with it) to its first point off it, of length l, turns by at most |d| / l, and so does its
+force; the contact force passes through the translated centre. In the shipped
+thoracoscapular model that segment is at least 30 mm long for every muscle crossing the
+humerus except the biceps' long head (5 to 25 mm), so a 1 mm translation turns those lines
+of action by at most 3.3 % (2 degrees).
 
 Units: mm and N in the cap, SI (m, N m) in the OpenSim maps; the weight u is per mm^2.
 """

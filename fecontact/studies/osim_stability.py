@@ -239,7 +239,8 @@ def cartilage_row(table: dict, response) -> dict:
 
 def one_way(table: dict, head_radius_mm: float, on_frame=None):
     """A formulation's solution as the cartilage sees it (one-way): its table with the cap's
-    columns, the frames the cap cannot hold marked unsolved.
+    columns, the frames the cap cannot hold marked unsolved. The cap is the two-way
+    coupling's (meshed at ``osim_contact_two_way.MESH_MM``), so that the two rows compare.
 
     Parameters
     ----------
@@ -258,9 +259,13 @@ def one_way(table: dict, head_radius_mm: float, on_frame=None):
     response : CartilageResponse
         The cap's response.
     """
+    from ..contact3d.cap_geometry import CapGeometry
+    from ..contact3d.parameters import Contact3DParameters
     from .osim_contact import cartilage_response
+    from .osim_contact_two_way import MESH_MM
 
-    response = cartilage_response(table, head_radius_mm, on_frame=on_frame)
+    params = Contact3DParameters(cap=CapGeometry(mesh_size_mm=MESH_MM))       # the two-way row's cap
+    response = cartilage_response(table, head_radius_mm, params, on_frame=on_frame)
     out = {k: np.array(v, dtype=float, copy=True) for k, v in table.items()}
     out.update(response.columns)
     lost = out["contact_converged"] == 0
