@@ -464,12 +464,12 @@ def test_the_cartilage_adapter_varies_the_cap(cache_dir, tmp_path):
     assert isinstance(model, ThoracoscapularCartilage) and model.maps.frames == 4
     base = model.base()["cartilage"]
     assert base["head_radius_mm"] == pytest.approx(24.578322293452427)
-    assert base["glenoid_radius_mm"] == pytest.approx(base["head_radius_mm"] + 2.0)
-    with pytest.raises(InputError, match="glenoid_radius_mm"):
-        model.build({"cartilage": dict(base, glenoid_radius_mm=base["head_radius_mm"])})
+    assert base["mismatch_mm"] == pytest.approx(2.0)
+    with pytest.raises(InputError, match="mismatch_mm"):
+        model.build({"cartilage": dict(base, mismatch_mm=0.0)})
     out = {}
     for extra in (1.0, 4.0):
-        sample = model.evaluate({"cartilage": dict(base, glenoid_radius_mm=base["head_radius_mm"] + extra)})
+        sample = model.evaluate({"cartilage": dict(base, mismatch_mm=extra)})
         assert sample.converged, sample.message
         assert all(np.isfinite(v) for v in sample.scalars.values()), sample.scalars
         out[extra] = sample.scalars

@@ -436,8 +436,8 @@ class ThoracoscapularCartilage:
     ``studies.osim_contact_two_way``) on the thoracoscapular model, from the task's maps,
     every ``every``-th frame: paths ``cartilage.thickness_mm``, ``cartilage.c10_MPa`` (the
     bulk modulus scaled with it, the Poisson ratio kept), ``cartilage.head_radius_mm`` and
-    ``cartilage.glenoid_radius_mm`` (the articular face's radius of curvature) and the
-    weight ``cartilage.u`` on the translation (per mm^2); outputs the RMSE against the in
+    ``cartilage.mismatch_mm`` (the glenoid's radius of curvature, the articular face's, minus
+    the head's) and the weight ``cartilage.u`` on the translation (per mm^2); outputs the RMSE against the in
     vivo force and what the cap says of the raise. Units: mm and MPa in the cap, SI in the
     maps.
 
@@ -457,10 +457,10 @@ class ThoracoscapularCartilage:
                "translation_ap_range_mm", "translation_max_mm", "peak_pressure_MPa")
     per_angle: tuple[str, ...] = ()
     default_ranges = {"cartilage.thickness_mm": [1.5, 3.0], "cartilage.c10_MPa": [0.9, 3.6],
-                      "cartilage.head_radius_mm": [22.0, 27.0], "cartilage.glenoid_radius_mm": [26.0, 32.0]}
+                      "cartilage.head_radius_mm": [22.0, 27.0], "cartilage.mismatch_mm": [0.5, 4.0]}
     """Cartilage 1.5 to 3 mm thick, c10 half to twice the 3D model's, the head radii of
-    adults, and a glenoid curvature 1.5 to 5 mm beyond the head (the articular face 2 mm
-    beyond it in the base)."""
+    adults, and a glenoid radius of curvature 0.5 to 4 mm beyond the head's (2 mm in the
+    base)."""
 
     def __init__(self, maps, task: str = "lateral", head_radius_mm: float = 24.578, every: int = 0):
         from ...contact3d.parameters import Contact3DParameters
@@ -470,8 +470,7 @@ class ThoracoscapularCartilage:
         base = Contact3DParameters()
         mismatch = base.cap.articular_radius_mm - base.cap.head_radius_mm
         self._base = {"cartilage": {"thickness_mm": base.cap.thickness_mm, "c10_MPa": base.c10_MPa,
-                                    "head_radius_mm": float(head_radius_mm),
-                                    "glenoid_radius_mm": float(head_radius_mm) + mismatch, "u": 0.0}}
+                                    "head_radius_mm": float(head_radius_mm), "mismatch_mm": mismatch, "u": 0.0}}
 
     def base(self) -> dict:
         """The base parameters: the cap of the subject's head, under ``cartilage``.
@@ -514,8 +513,7 @@ class ThoracoscapularCartilage:
 
         c = mapping["cartilage"]
         head = checks.number("cartilage.head_radius_mm", c["head_radius_mm"], low=10.0, high=40.0)
-        glenoid = checks.number("cartilage.glenoid_radius_mm", c["glenoid_radius_mm"], low=head, low_open=True,
-                                high=head + 20.0)
+        glenoid = head + checks.number("cartilage.mismatch_mm", c["mismatch_mm"], low=0.0, low_open=True, high=20.0)
         c10 = checks.number("cartilage.c10_MPa", c["c10_MPa"], low=0.0, low_open=True, high=1e3)
         u = checks.number("cartilage.u", c["u"], low=0.0, high=1e6)
         base = Contact3DParameters()
