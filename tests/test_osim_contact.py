@@ -128,3 +128,12 @@ def test_a_force_beyond_the_rim_is_refused_from_its_direction(loaded):
         assert "pulls the head off" in model.beyond_rim(0)
     finally:
         model.loads[0] = saved
+
+
+def test_only_frames_well_inside_the_rim_are_seated_afresh(loaded):
+    """The far-frame fallback seats the head only where the force points at least 15 deg
+    inside the rim: a 6 deg force yes; one pulling the head off, or twice as much shear as
+    compression, no."""
+    model, _, _ = loaded
+    assert model.well_inside(0) and model.well_inside(5)
+    assert not model.well_inside(3) and not model.well_inside(4)

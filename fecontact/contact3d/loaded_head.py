@@ -52,6 +52,13 @@ head centre and must cross the loaded face, and the head translates far less tha
 R_a sin(10 deg) = 4.6 mm."""
 
 
+SEAT_MARGIN_DEG = 15.0
+"""A frame Newton cannot reach from a far converged frame is seated afresh only where its
+force points this far inside the rim: nearer the rim the head rides to where the cap stops
+holding it, and seating there costs tens of iterations to find the same failure (the None
+formulation's anterior raise: 20 minutes)."""
+
+
 @dataclass(frozen=True)
 class HeadLoad:
     """The load step of a frame of the one-way contact.
@@ -285,13 +292,39 @@ class LoadedHead(FEModel):
             return f"the joint force pulls the head off the glenoid (compression {self.compression(k):.3g} N)"
         f = self.surface.frame
         d = self.loads[k] / np.linalg.norm(self.loads[k])
-        az = np.arctan2(d @ f[1], d @ f[0])
-        limit = float(np.interp(az, self._rim_azimuth, self._rim_deg, period=2 * np.pi))
-        angle = float(np.degrees(np.arccos(np.clip(-(d @ f[2]), -1.0, 1.0))))
+        angle, limit = self._angle_and_rim(k)
         if angle <= limit + RAY_MARGIN_DEG:
             return None
         return (f"the joint force points beyond the {rim_name(d @ f[0], d @ f[1])} rim ({angle:.0f} deg from the "
                 f"glenoid's axis, the rim at {limit:.0f} deg there): no equilibrium with the head in the socket")
+
+    def well_inside(self, k: int) -> bool:
+        """Whether frame k's force points well inside the rim: its line through the head
+        centre at rest meets the articular sphere at least ``SEAT_MARGIN_DEG`` inside the rim
+        (the frames worth seating afresh when Newton cannot reach them from a far frame).
+
+        Parameters
+        ----------
+        k : int
+            The frame's index.
+
+        Returns
+        -------
+        bool
+            True where the force compresses the joint and points that far inside.
+        """
+        if self.compression(k) <= 0.0:
+            return False
+        angle, limit = self._angle_and_rim(k)
+        return angle <= limit - SEAT_MARGIN_DEG
+
+    def _angle_and_rim(self, k: int) -> tuple[float, float]:
+        """Frame k's force: its angle from the glenoid's axis and the rim's in its azimuth (deg)."""
+        f = self.surface.frame
+        d = self.loads[k] / np.linalg.norm(self.loads[k])
+        az = np.arctan2(d @ f[1], d @ f[0])
+        limit = float(np.interp(az, self._rim_azimuth, self._rim_deg, period=2 * np.pi))
+        return float(np.degrees(np.arccos(np.clip(-(d @ f[2]), -1.0, 1.0)))), limit
 
     def _rim_angles(self) -> tuple[np.ndarray, np.ndarray]:
         """The rim's articular nodes seen from the head centre at rest: their azimuths on the
@@ -313,8 +346,9 @@ class LoadedHead(FEModel):
         """Every frame in turn, each from the last converged one. A frame without a solution
         is reported and left out of the load path; after one, each frame is first tried by
         Newton straight from the last converged frame (forces a cap cannot hold come in
-        runs: the march's cut-backs would spend minutes on each), then, where that fails,
-        by seating the head afresh under it; the march resumes at the first that converges.
+        runs: the march's cut-backs would spend minutes on each), then, where that fails and
+        the force points well inside the rim (``well_inside``), by seating the head afresh
+        under it; the march resumes at the first that converges.
 
         Parameters
         ----------
@@ -340,7 +374,7 @@ class LoadedHead(FEModel):
             if last is None or direct:
                 k = ahead.pop(0)
                 u, its, why = self._seat_at(k) if last is None else self._direct(k, last)
-                if why is not None and last is not None:          # too far from the last: seated afresh
+                if why is not None and last is not None and self.well_inside(k):   # too far from the last
                     u, more, seated_why = self._seat_at(k)
                     its += more
                     why = None if seated_why is None else f"{why}; seated afresh: {seated_why}"
