@@ -270,3 +270,20 @@ def test_a_disc_offset_is_uniform_over_the_disc():
     u = np.random.default_rng(0).uniform(size=(20000, 2)) * [1.0, 2 * np.pi]
     r = np.array([np.hypot(*(np.array(disc.value([0.0, 0.0], row)))) for row in u])
     assert np.mean(r < 2.0) == pytest.approx(0.25, abs=0.01) and r.max() <= 4.0
+
+
+def test_a_task_lost_with_its_worker_is_the_clusters_error_not_the_samples():
+    """A worker removed from the cluster (stopped, killed) takes its task and the scattered
+    model with it: the study says so, keeps its stored samples and points to --resume,
+    instead of an internal error."""
+    from concurrent.futures import CancelledError
+
+    from fecontact.errors import SolverError
+    from fecontact.studies.uncertainty.runner import result_of
+
+    class Lost:
+        def result(self):
+            raise CancelledError("already forgotten")
+
+    with pytest.raises(SolverError, match="worker was lost.*--resume"):
+        result_of(Lost())

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...errors import InputError
+from ...errors import InputError, SolverError
 from .adapters import SampleOutput
 from .ranges import apply
 
@@ -171,6 +171,53 @@ def stop(client) -> None:
             cluster.close(timeout=10)
 
 
+def lost_work_errors() -> tuple[type[BaseException], ...]:
+    """The exceptions a task's result raises when the cluster lost it (its worker died or
+    was removed, with it the scattered model): not the sample's failure, the cluster's."""
+    from concurrent.futures import CancelledError
+
+    lost: list[type[BaseException]] = [CancelledError]
+    try:
+        from distributed.client import FutureCancelledError
+
+        lost.append(FutureCancelledError)
+    except ImportError:                       # older distributed: CancelledError only
+        pass
+    try:
+        from distributed.scheduler import KilledWorker
+
+        lost.append(KilledWorker)
+    except ImportError:
+        pass
+    return tuple(lost)
+
+
+def result_of(future) -> SampleResult:
+    """A task's sample, or, where the cluster lost the task, a ``SolverError`` saying so.
+
+    Parameters
+    ----------
+    future : distributed.Future
+        A finished task of ``run_samples``.
+
+    Returns
+    -------
+    SampleResult
+        The sample (a failed sample is a result, not an error).
+
+    Raises
+    ------
+    SolverError
+        Where the task was lost with its worker: every stored sample is kept, and
+        ``--resume`` runs the rest.
+    """
+    try:
+        return future.result()
+    except lost_work_errors() as err:
+        raise SolverError(f"a Dask worker was lost and its task with it ({type(err).__name__}: {err}); every "
+                          "stored sample is kept, and --resume runs the rest") from None
+
+
 def run_samples(client, adapter, base: dict, ranges, rows: np.ndarray, todo: Iterable[int],
                 on_result: Callable[[SampleResult], object], progress=None, token: str = "study") -> int:
     """Submit the samples ``todo`` (ids into ``rows``) and pass each result to
@@ -210,7 +257,7 @@ def run_samples(client, adapter, base: dict, ranges, rows: np.ndarray, todo: Ite
                for i in todo]
     failed = 0
     for future in as_completed(futures):
-        result = future.result()
+        result = result_of(future)
         failed += int(result.failed)
         on_result(result)
         future.release()
