@@ -183,6 +183,11 @@ def save_osim_stability_study(out: Path, res: StudyResult, distance_mm: float) -
 
 
 def best_rows(rows, tasks) -> dict:
-    """The formulation with the lowest magnitude RMSE, per task."""
-    return {t: min((r for r in rows if r["task"] == t), key=lambda r: r["rmse_BW_pct"]) for t in tasks}
+    """The formulation with the lowest magnitude RMSE, per task, among the runs that solved
+    every frame (an RMSE over fewer frames, such as the one-way cartilage's, does not compare)."""
+    def whole(r):
+        return r["solved"] == r["frames"] and r["rmse_BW_pct"] == r["rmse_BW_pct"]       # solved, not NaN
+    return {t: min((r for r in rows if r["task"] == t and whole(r)), key=lambda r: r["rmse_BW_pct"],
+                   default=min((r for r in rows if r["task"] == t), key=lambda r: r["rmse_BW_pct"]))
+            for t in tasks}
 
