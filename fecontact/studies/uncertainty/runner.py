@@ -173,7 +173,14 @@ def stop(client) -> None:
 
 def lost_work_errors() -> tuple[type[BaseException], ...]:
     """The exceptions a task's result raises when the cluster lost it (its worker died or
-    was removed, with it the scattered model): not the sample's failure, the cluster's."""
+    was removed, with it the scattered model): not the sample's failure, the cluster's.
+
+    Returns
+    -------
+    tuple of type
+        ``CancelledError`` and, where this ``distributed`` has them,
+        ``FutureCancelledError`` and ``KilledWorker``.
+    """
     from concurrent.futures import CancelledError
 
     lost: list[type[BaseException]] = [CancelledError]
