@@ -52,7 +52,7 @@ class CapLinearisation:
     stiffness : numpy.ndarray, shape (3, 3)
         S, in N/mm.
     free_residual_N : float
-        max |r_f|, the cartilage's out-of-balance force (N).
+        max |r_f|, the cartilage's out-of-balance force (N); inf where K_ff is singular there.
     correction : numpy.ndarray, shape (nf,)
         K_ff^-1 r_f (mm).
     sensitivity : numpy.ndarray, shape (nf, 3)
@@ -248,6 +248,6 @@ class HeldHead:
         sol = np.asarray(self.system.solver.solve(k_ff, rhs)).reshape(len(self.free), 4)
         k_hf, k_hh = rows_h[:, self.free], rows_h[:, self.head].toarray()
         load = r[self.head] - k_hf @ sol[:, 0]
-        return CapLinearisation(u, u[self.head].copy(), load, k_hh - k_hf @ sol[:, 1:],
-                                float(np.max(np.abs(r[self.free]), initial=0.0)), sol[:, 0], sol[:, 1:],
-                                self.free, self.head)
+        out_of_balance = float(np.max(np.abs(r[self.free]), initial=0.0)) if np.all(np.isfinite(sol)) else np.inf
+        return CapLinearisation(u, u[self.head].copy(), load, k_hh - k_hf @ sol[:, 1:], out_of_balance, sol[:, 0],
+                                sol[:, 1:], self.free, self.head)

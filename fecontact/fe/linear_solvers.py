@@ -16,6 +16,7 @@ from __future__ import annotations
 import glob
 import os
 import sys
+import warnings
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -79,7 +80,9 @@ class SuperLU:
         """
         kc = k.tocsc()
         kc.eliminate_zeros()
-        return np.asarray(spla.spsolve(kc, b))
+        with warnings.catch_warnings():               # a singular K: NaN, which every caller checks
+            warnings.simplefilter("ignore", spla.MatrixRankWarning)
+            return np.asarray(spla.spsolve(kc, b))
 
 
 PARDISO_SETTINGS = {0: 1, 1: 2, 7: 20, 9: 13, 10: 1, 12: 1}
