@@ -34,15 +34,21 @@ def maps_of(task: str, frames: int | None):
     return maps if frames is None else maps.subset(np.arange(min(frames, maps.frames)))
 
 
-def one_way(maps, radius: float) -> None:
-    table = recruit(maps, thoracoscapular_stability(Stability("circle")), BODY_WEIGHT_N, RESERVE_RULE).table()
-    times = []
+def ticker():
+    """(times, tick): ``tick(anything)`` appends the seconds since the last tick."""
+    times: list[float] = []
     last = [time.perf_counter()]
 
-    def tick(row):
+    def tick(_):
         now = time.perf_counter()
         times.append(now - last[0])
         last[0] = now
+    return times, tick
+
+
+def one_way(maps, radius: float) -> None:
+    table = recruit(maps, thoracoscapular_stability(Stability("circle")), BODY_WEIGHT_N, RESERVE_RULE).table()
+    times, tick = ticker()
     t0 = time.perf_counter()
     res = cartilage_response(table, radius, on_frame=tick)
     wall = time.perf_counter() - t0
@@ -52,13 +58,7 @@ def one_way(maps, radius: float) -> None:
 
 
 def two_way(maps, radius: float) -> None:
-    times: list[float] = []
-    last = [time.perf_counter()]
-
-    def tick(frame):
-        now = time.perf_counter()
-        times.append(now - last[0])
-        last[0] = now
+    times, tick = ticker()
     t0 = time.perf_counter()
     res = recruit_with_cartilage(maps, Stability("none"), BODY_WEIGHT_N, radius, RESERVE_RULE, on_frame=tick)
     wall = time.perf_counter() - t0
