@@ -97,4 +97,7 @@ def test_command_line_defaults_are_the_librarys():
     action = next(a for a in parser._subparsers._group_actions[0].choices["sweep"]._actions if a.dest == "model")
     assert tuple(action.choices) == MODELS
     study = parser.parse_args(["study", "coupling", "--out", "x"])
-    assert study.formulations == ",".join(FORMULATIONS)
+    assert study.formulations is None       # per study: coupling the eight, thoracoscapular also the cartilage's
+    from fecontact.studies.osim_stability import STUDY_FORMULATIONS
+
+    assert STUDY_FORMULATIONS == (*FORMULATIONS, "contact", "contact-one-way")

@@ -13,6 +13,7 @@ import pytest
 from fecontact.cli.main import main
 from fecontact.core.columns import OUTPUTS, VOCABULARY, column, header_problems, markdown
 from fecontact.io.files import read_table
+from fecontact.stability.registry import FORMULATIONS
 
 ROOT = Path(__file__).parent.parent
 BEFORE = Path(__file__).parent / "data" / "before_vocabulary"
@@ -85,7 +86,7 @@ SLOW_RUNS = [
     ("recruit_tsm", ["recruit", "--model", "thoracoscapular", "--task", "posterior", "--stability", "ellipse"],
      "recruit.csv", "recruit-thoracoscapular"),
     ("study_stab_tsm", ["study", "stability", "--model", "thoracoscapular", "--tasks", "posterior",
-                        "--no-sensitivity"], "stability_summary.csv",
+                        "--no-sensitivity", "--formulations", ",".join(FORMULATIONS)], "stability_summary.csv",
      "stability-summary-thoracoscapular"),
 ]
 EXTRA_FILES = {"study_stab": [("frames_lateral.csv", "stability-frames")],

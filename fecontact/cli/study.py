@@ -46,7 +46,7 @@ def add(sub) -> None:
                     "OpenSim maps (default $FECONTACT_CACHE or ~/.cache/fecontact)")
     st.add_argument("--every", type=options.whole_number(1, MAX_EVERY), default=1, metavar="N",
                     help=f"stability: every N-th frame, 1 to {MAX_EVERY} (default 1)")
-    st.add_argument("--formulations", default=",".join(FORMULATIONS), metavar="A,B",
+    st.add_argument("--formulations", default=None, metavar="A,B",
                     help="coupling: formulations (default all); stability --model thoracoscapular: also "
                     f"{CARTILAGE} (two-way: the 3D glenoid cap holds the joint force) and {CARTILAGE}-one-way (the "
                     "None formulation's force under the cap), both run by default")
@@ -124,7 +124,7 @@ def _coupling(args, angles, params, fe) -> int:
     from ..io.result_folder import ResultFolder
     from ..studies.stability_coupling import coupling_study
 
-    names = options.name_list("--formulations", args.formulations, FORMULATIONS)
+    names = options.name_list("--formulations", args.formulations or ",".join(FORMULATIONS), FORMULATIONS)
     with ResultFolder(args.out, outputs.COUPLING_FILES, args.force) as staging:
         res = coupling_study(names, angles, params, fe)
         outputs.save_coupling(staging, res)
@@ -171,8 +171,8 @@ def _stability_thoracoscapular(args) -> int:
     from ..osim.glenoid import head_radius_mm
     from ..studies.osim_stability import STUDY_FORMULATIONS
 
-    given = args.formulations != ",".join(FORMULATIONS)
-    names = options.name_list("--formulations", args.formulations, STUDY_FORMULATIONS) if given else STUDY_FORMULATIONS
+    names = (STUDY_FORMULATIONS if args.formulations is None
+             else options.name_list("--formulations", args.formulations, STUDY_FORMULATIONS))
     maps = {t: motion_maps(model_path(t), motion_path(t), args.cache, False)[0] for t in tasks}
 
     def echo(task, label, row):
