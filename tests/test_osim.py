@@ -378,11 +378,35 @@ def test_recruit_any_model_and_motion(cache_dir, tmp_path, capsys):
 @pytest.mark.slow
 def test_study_thoracoscapular(maps, cache_dir, tmp_path, capsys):
     out = tmp_path / "s"
+    from fecontact.stability.registry import FORMULATIONS
+
     assert main(["study", "stability", "--model", "thoracoscapular", "--tasks", "posterior", "--no-sensitivity",
-                 "--cache", str(cache_dir), "--out", str(out)]) == 0
+                 "--formulations", ",".join(FORMULATIONS), "--cache", str(cache_dir), "--out", str(out)]) == 0
     t = read_table(out / "stability_summary.csv")
     assert len(t["rmse_BW_pct"]) == 8 and (out / "figure3.png").exists()
     assert np.nanmax(np.abs(t["rmse_BW_pct"] - t["published_rmse_BW_pct"])) <= 0.5
+    assert np.all(np.isnan(t["contact_frames"]))          # the eight are not seen by the cap
+
+
+@pytest.mark.slow
+def test_the_study_rows_of_the_cartilage(maps, tmp_path):
+    """The study's cartilage rows on the first 16 frames of the posterior raise: two-way
+    solves every frame with the cap's translations and pressure; one-way is None's force
+    under the same cap, the frames it holds counted; neither has a published RMSE."""
+    from fecontact.osim.glenoid import head_radius_mm
+    from fecontact.studies.osim_stability import CARTILAGE_ROWS, run_osim_study
+
+    short = maps["posterior"].subset(np.arange(16))
+    res = run_osim_study(lambda task: short, lambda key, task: None, ("posterior",), False,
+                         ("none", *CARTILAGE_ROWS), head_radius_of=lambda task: head_radius_mm(model_path(task)))
+    rows = {r["formulation"]: r for r in res.parts["rows"]}
+    assert list(rows) == ["none", "contact", "contact-one-way"]
+    two, one = rows["contact"], rows["contact-one-way"]
+    assert two["solved"] == 16 and two["contact_frames"] == 16 and np.isnan(two["published_rmse_BW_pct"])
+    assert 0 < two["translation_max_mm"] < 6 and two["peak_pressure_MPa"] > 1 and two["max_contact_area_mm2"] > 50
+    assert one["contact_frames"] == one["solved"] <= 16 and np.isnan(rows["none"]["contact_frames"])
+    table = res.parts["tables"]["posterior"]["contact"]
+    assert np.all(table["contact_converged"] == 1) and np.all(np.isfinite(table["translation_si_mm"]))
 
 
 def _motion(tmp_path, rows=None, columns=None, nan=False):

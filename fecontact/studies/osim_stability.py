@@ -93,6 +93,10 @@ def in_vivo(table, meas, body_weight_N: float) -> dict:
         directions on the glenoid plane, predicted and measured.
     """
     ok = table["success"] > 0
+    if not ok.any():                               # no frame solved (e.g. none the cap holds)
+        nan = dict.fromkeys(("direction_error_deg", "mean_direction_si", "mean_direction_ap",
+                             "measured_mean_direction_si", "measured_mean_direction_ap"), np.nan)
+        return {**magnitude_errors(100 * table["F_GH_BW"], 100 * meas.magnitude / body_weight_N, ok), **nan}
     pred = np.column_stack([table["direction_si"], table["direction_ap"], np.ones(len(ok))])[ok]
     ref = np.column_stack([meas.direction, np.ones(len(ok))])[ok]
     cos = np.sum(pred * ref, 1) / np.linalg.norm(pred, axis=1) / np.linalg.norm(ref, axis=1)

@@ -54,7 +54,8 @@ def magnitude_errors(pred_pct, ref_pct, ok) -> dict:
             "rmse_BW_pct": float(np.sqrt(np.mean(err**2))) if err.size else np.nan,
             "max_over_BW_pct": float(err.max()) if err.size else np.nan,
             "max_under_BW_pct": float(err.min()) if err.size else np.nan,
-            "peak_BW_pct": float(np.nanmax(pred_pct)), "measured_peak_BW_pct": float(ref_pct.max())}
+            "peak_BW_pct": float(np.nanmax(pred_pct)) if np.isfinite(pred_pct).any() else np.nan,
+            "measured_peak_BW_pct": float(ref_pct.max())}
 
 
 def compare(table: dict, meas, stability: Stability, body_weight_N: float) -> dict:
