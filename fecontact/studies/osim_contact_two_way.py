@@ -56,7 +56,8 @@ from ..core.columns import OSIM_CONTACT
 from ..result import Status
 from ..stability.formulations import CARTILAGE, Stability
 from ..stability.frame import StabilityFrame, solve_frame
-from ..stability.problem import ConeRows, FrameProblem, cone_program
+from ..stability.problem import ConeRows, FrameProblem, cone_program, muscle_cost
+from ..stability.problem import cost as problem_cost
 from .osim_contact import IANNOTTI_OUTLINE_MM, CartilageResponse, subject_cap
 
 NAME = CARTILAGE
@@ -79,6 +80,19 @@ than this fraction of the joint force is replaced by the cap solved afresh at it
 MESH_MM = 2.0
 """The two-way coupling's default cap mesh size (mm): each frame solves the cap several
 times, and the 1 mm mesh of the one-way coupling costs four times as much per solve."""
+RECRUITMENT = Stability("none", reserve_weight=None)
+"""The recruitment without a formulation's term (the reserves are among the unknowns)."""
+
+
+def two_way_cap() -> Contact3DParameters:
+    """The two-way coupling's default cap: the 3D model's, meshed at ``MESH_MM``.
+
+    Returns
+    -------
+    Contact3DParameters
+        The parameters.
+    """
+    return Contact3DParameters(cap=CapGeometry(mesh_size_mm=MESH_MM))
 COLD_COMPRESSION_N = 50.0
 """The least compression a frame without a converged predecessor is seated under."""
 
@@ -163,7 +177,7 @@ def linearised_program(prob: FrameProblem, L0, Lx, lin: CapLinearisation, frame,
                           lower=np.concatenate([prob.lo, e0 - trust_mm]),
                           upper=np.concatenate([prob.hi, e0 + trust_mm]), force_scale=prob.force_scale)
     rows = ConeRows(zero_A=[np.hstack([Lx, -stiffness_e])], zero_b=[lin.load - stiffness_e @ e0 - L0])
-    return cone_program(z_prob, Stability("none", reserve_weight=None), rows)
+    return cone_program(z_prob, RECRUITMENT, rows)
 
 
 @dataclass(kw_only=True)
@@ -228,7 +242,7 @@ class CartilageStability:
 
     def __init__(self, head_radius_mm: float, params: Contact3DParameters | None = None,
                  settings: CouplingSettings | None = None, outline_mm: tuple[float, float] = IANNOTTI_OUTLINE_MM):
-        base = params or Contact3DParameters(cap=CapGeometry(mesh_size_mm=MESH_MM))
+        base = params or two_way_cap()
         self.params = subject_cap(head_radius_mm, base, outline_mm)
         self.settings = settings or CouplingSettings()
         self.surface = CapSurface.from_cap(cap_mesh(self.params.cap))
@@ -254,7 +268,7 @@ class CartilageStability:
         CapLinearisation or None
             The cap there (None where the recruitment or the cap has no solution).
         """
-        free = solve_frame(prob, Stability("none", reserve_weight=None), path="convex")
+        free = solve_frame(prob, RECRUITMENT, path="convex")
         compression = max(float(free.compression), COLD_COMPRESSION_N) if free.success else COLD_COMPRESSION_N
         load = -compression * self.frame[2]
         seated = LoadedHead(self.params, [0.0, 1.0], np.array([0.5 * load, load]), cap=self.surface).solve()
@@ -302,17 +316,17 @@ class CartilageStability:
             load = L0 + Lx @ x
             scale = max(float(np.linalg.norm(load)), 1.0)
             centre = self.frame.T @ e
+            step_mm = float(np.max(np.abs(e - self.frame @ lin.centre)))
             new = self.held.linearise(lin.state_at(centre), label)
             if not np.isfinite(new.free_residual_N) or new.free_residual_N > NEWTON_STEP_LIMIT * scale:
                 held = self.held.solve(centre, lin.u, label)   # far out of balance: the cap afresh
                 if held.linearisation is None:
-                    trust = 0.5 * float(np.max(np.abs(e - self.frame @ lin.centre)))
+                    trust = 0.5 * step_mm
                     why = f"the cap cannot follow the head: {held.message}"
                     if trust < TRUST_MIN_MM:
                         break
                     continue
                 new = held.linearisation
-            step_mm = float(np.max(np.abs(e - self.frame @ lin.centre)))
             lin = new
             gap = float(np.linalg.norm(load - new.load)) / scale
             if gap <= self.settings.force_rtol and new.free_residual_N <= self.held.atol:
@@ -332,7 +346,7 @@ class CartilageStability:
 
     def _solved(self, prob, x, e, held, t0, nit, outer, gap) -> ContactFrame:
         c, v = prob.glenoid_force(x)
-        cost = float(np.sum((x / prob.fmax) ** 2)) + self.settings.u * float(e[0] ** 2 + e[1] ** 2)
+        cost = muscle_cost(x, problem_cost(prob, RECRUITMENT)[0]) + self.settings.u * float(e[0] ** 2 + e[1] ** 2)
         return ContactFrame(success=True, message="converged", nit=nit, x=x, forces=x, reserves=np.zeros(0),
                             objective=cost, compression=float(c), shear=v, solve_s=time.perf_counter() - t0,
                             path=NAME, held=held, linearisations=outer, force_gap=gap)

@@ -263,13 +263,10 @@ def one_way(table: dict, head_radius_mm: float, on_frame=None):
     response : CartilageResponse
         The cap's response.
     """
-    from ..contact3d.cap_geometry import CapGeometry
-    from ..contact3d.parameters import Contact3DParameters
     from .osim_contact import cartilage_response
-    from .osim_contact_two_way import MESH_MM
+    from .osim_contact_two_way import two_way_cap
 
-    params = Contact3DParameters(cap=CapGeometry(mesh_size_mm=MESH_MM))       # the two-way row's cap
-    response = cartilage_response(table, head_radius_mm, params, on_frame=on_frame)
+    response = cartilage_response(table, head_radius_mm, two_way_cap(), on_frame=on_frame)
     out = {k: np.array(v, dtype=float, copy=True) for k, v in table.items()}
     out.update(response.columns)
     lost = out["contact_converged"] == 0

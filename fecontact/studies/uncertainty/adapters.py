@@ -374,6 +374,29 @@ class StabilityRecruitment:
                             solved == 1.0, "" if solved == 1.0 else f"{row['frames'] - row['solved']} frames unsolved")
 
 
+def against_in_vivo(row: dict, extra: dict | None = None) -> SampleOutput:
+    """A thoracoscapular sample's output from its agreement with the in vivo force.
+
+    Parameters
+    ----------
+    row : dict
+        ``studies.osim_stability.in_vivo``'s entries.
+    extra : dict, optional
+        More scalars (the cap's).
+
+    Returns
+    -------
+    SampleOutput
+        ``rmse_BW_pct``, ``peak_BW_pct``, ``direction_error_deg``, ``solved_fraction`` and
+        ``extra``; converged when every frame is solved.
+    """
+    solved = row["solved"] / max(row["frames"], 1)
+    scalars = {"rmse_BW_pct": row["rmse_BW_pct"], "peak_BW_pct": row["peak_BW_pct"],
+               "direction_error_deg": row["direction_error_deg"], "solved_fraction": solved, **(extra or {})}
+    return SampleOutput({}, scalars, solved == 1.0,
+                        "" if solved == 1.0 else f"{row['frames'] - row['solved']} frames unsolved")
+
+
 class ThoracoscapularStability(StabilityRecruitment):
     """A stability formulation on the OpenSim thoracoscapular model (SI units inside), solved
     from the task's maps (``fecontact.osim.linear_maps``; the adapter carries them to the
@@ -424,11 +447,7 @@ class ThoracoscapularStability(StabilityRecruitment):
 
         st = thoracoscapular_stability(self.build(mapping))
         table = recruit(self.maps, st, BODY_WEIGHT_N, RESERVE_RULE, path=solve_path(st)).table()
-        row = in_vivo(table, measured(self.task, self.maps.t), BODY_WEIGHT_N)
-        solved = row["solved"] / max(row["frames"], 1)
-        return SampleOutput({}, {"rmse_BW_pct": row["rmse_BW_pct"], "peak_BW_pct": row["peak_BW_pct"],
-                                 "direction_error_deg": row["direction_error_deg"], "solved_fraction": solved},
-                            solved == 1.0, "" if solved == 1.0 else f"{row['frames'] - row['solved']} frames unsolved")
+        return against_in_vivo(in_vivo(table, measured(self.task, self.maps.t), BODY_WEIGHT_N))
 
 
 class ThoracoscapularCartilage:
@@ -506,22 +525,19 @@ class ThoracoscapularCartilage:
         """
         from dataclasses import replace
 
-        from ...contact3d.cap_geometry import CapGeometry
-        from ...contact3d.parameters import Contact3DParameters
         from ...core import checks
-        from ..osim_contact_two_way import MESH_MM
+        from ..osim_contact_two_way import two_way_cap
 
         c = mapping["cartilage"]
         head = checks.number("cartilage.head_radius_mm", c["head_radius_mm"], low=10.0, high=40.0)
         glenoid = head + checks.number("cartilage.mismatch_mm", c["mismatch_mm"], low=0.0, low_open=True, high=20.0)
         c10 = checks.number("cartilage.c10_MPa", c["c10_MPa"], low=0.0, low_open=True, high=1e3)
         u = checks.number("cartilage.u", c["u"], low=0.0, high=1e6)
-        base = Contact3DParameters()
+        base = two_way_cap()
         cap = replace(base.cap, head_radius_mm=head, articular_radius_mm=glenoid,
                       bone_radius_mm=glenoid + base.cap.bone_radius_mm - base.cap.articular_radius_mm,
-                      thickness_mm=c["thickness_mm"], mesh_size_mm=MESH_MM)
-        params = replace(base, cap=CapGeometry(**{**cap.__dict__}), c10_MPa=c10,
-                         bulk_modulus_MPa=base.bulk_modulus_MPa * c10 / base.c10_MPa)
+                      thickness_mm=c["thickness_mm"])
+        params = replace(base, cap=cap, c10_MPa=c10, bulk_modulus_MPa=base.bulk_modulus_MPa * c10 / base.c10_MPa)
         return params, head, u
 
     def evaluate(self, mapping: dict) -> SampleOutput:
@@ -550,14 +566,9 @@ class ThoracoscapularCartilage:
         res = recruit_with_cartilage(self.maps, Stability("none"), BODY_WEIGHT_N, head, RESERVE_RULE, params,
                                      CouplingSettings(u=u))
         table = res.table()
-        row = in_vivo(table, measured(self.task, self.maps.t), BODY_WEIGHT_N)
         cap = cartilage_row(table, res.parts["cartilage"])
-        solved = row["solved"] / max(row["frames"], 1)
-        scalars = {"rmse_BW_pct": row["rmse_BW_pct"], "peak_BW_pct": row["peak_BW_pct"],
-                   "direction_error_deg": row["direction_error_deg"], "solved_fraction": solved,
-                   **{k: float(cap[k]) for k in self.scalars[4:]}}
-        return SampleOutput({}, scalars, solved == 1.0,
-                            "" if solved == 1.0 else f"{row['frames'] - row['solved']} frames unsolved")
+        return against_in_vivo(in_vivo(table, measured(self.task, self.maps.t), BODY_WEIGHT_N),
+                               {k: float(cap[k]) for k in self.scalars[4:]})
 
 
 CARTILAGE_EVERY = 4
