@@ -405,6 +405,7 @@ def test_the_study_rows_of_the_cartilage(maps, tmp_path):
     assert two["solved"] == 16 and two["contact_frames"] == 16 and np.isnan(two["published_rmse_BW_pct"])
     assert 0 < two["translation_max_mm"] < 6 and two["peak_pressure_MPa"] > 1 and two["max_contact_area_mm2"] > 50
     assert one["contact_frames"] == one["solved"] <= 16 and np.isnan(rows["none"]["contact_frames"])
+    assert two["u"] == 0.0 and np.isnan(one["u"])                  # the coupling's weight, none one-way
     table = res.parts["tables"]["posterior"]["contact"]
     assert np.all(table["contact_converged"] == 1) and np.all(np.isfinite(table["translation_si_mm"]))
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from fecontact.contact3d.cap_geometry import CapGeometry
-from fecontact.contact3d.loaded_head import LoadedHead
+from fecontact.contact3d.loaded_head import HeadLoad, LoadedHead
 from fecontact.contact3d.parameters import Contact3DParameters
 from fecontact.errors import InputError
 from fecontact.fe.fdcheck import directional_error, jacobian_error
@@ -137,3 +137,26 @@ def test_only_frames_well_inside_the_rim_are_seated_afresh(loaded):
     model, _, _ = loaded
     assert model.well_inside(0) and model.well_inside(5)
     assert not model.well_inside(3) and not model.well_inside(4)
+
+
+def test_the_held_seat_finds_the_head_the_holding_spring_releases(loaded):
+    """A frame seated from the cap held where its load seats the head (``seat_centre``, then
+    Newton with the head freed) is the frame the holding spring releases into contact (the
+    old way, 12 stages): the same head centre to 1e-6 mm, in a fraction of the iterations.
+    The held guess alone carries the frame's load to within 1 deg and 3 % (0.1 to 0.5 deg and
+    0.01 to 1.5 % measured)."""
+    model, _, _ = loaded
+    t = float(model.times[5])
+    held, held_its, why = model._seat_held(5)
+    assert why is None
+    spring, spring_its, why = model.seat(t, model._seating())
+    assert why is None
+    assert np.allclose(held[model.head_dofs], spring[model.head_dofs], atol=1e-6)
+    assert held_its < 0.5 * spring_its
+    for k in (0, 1, 2, 5):
+        u, _, why = model.hold(model.seat_centre(model.loads[k]), model.rest())
+        assert why is None
+        carried = model.system.residual(u, HeadLoad(0.0, np.zeros(3)))[model.head_dofs]
+        want = model.loads[k]
+        angle = np.degrees(np.arccos(carried @ want / np.linalg.norm(carried) / np.linalg.norm(want)))
+        assert angle < 1.0 and abs(np.linalg.norm(carried) / np.linalg.norm(want) - 1.0) < 0.03

@@ -20,14 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..fe.solver import NewtonOptions, newton
-from .loaded_head import HeadLoad, LoadedHead
-
-HOLD_MAX_ITER = 12
-"""Newton iterations of one held solve: a centre moved by a fraction of a millimetre from a
-converged state converges in 2 to 4."""
-HOLD_SUBSTEPS = 4
-"""How many times a move of the centre that Newton cannot make at once is halved."""
+from ..fe.solver import NewtonOptions
+from .loaded_head import HOLD_MAX_ITER, HeadLoad, LoadedHead
 
 
 @dataclass
@@ -148,20 +142,10 @@ class HeldHead:
     def __init__(self, model: LoadedHead, atol_N: float | None = None):
         self.model = model
         self.head = np.asarray(model.head_dofs, dtype=np.int64)
-        self.system = model.with_fixed(self.head)
+        self.system = model.held_system
         self.free = self.system.free
         self.atol = model.solver.atol if atol_N is None else float(atol_N)
         self.options = NewtonOptions(atol=self.atol, max_iter=HOLD_MAX_ITER)
-
-    def rest(self) -> np.ndarray:
-        """The undeformed state with the head at rest, touching the cap's middle.
-
-        Returns
-        -------
-        numpy.ndarray
-            Zeros, all unknowns.
-        """
-        return np.zeros(self.model.dofmap.size)
 
     def step(self, label: float = 0.0) -> HeadLoad:
         """The step of a held solve: no load on the centre (its rows are held).
@@ -181,7 +165,7 @@ class HeldHead:
     def solve(self, centre, guess=None, label: float = 0.0) -> HeldState:
         """The cartilage with the head centre at ``centre``, from the state ``guess``.
 
-        A move Newton cannot make at once is made in halves (up to ``HOLD_SUBSTEPS`` times).
+        A move Newton cannot make at once is made in halves (``LoadedHead.hold``).
 
         Parameters
         ----------
@@ -199,29 +183,13 @@ class HeldHead:
             the cartilage has no solution there or the head is out of contact.
         """
         target = np.asarray(centre, dtype=float)
-        u0 = self.rest() if guess is None else np.asarray(guess, dtype=float)
-        u, nit, why = self._reach(u0, target, self.step(label), HOLD_SUBSTEPS)
+        u0 = self.model.rest() if guess is None else np.asarray(guess, dtype=float)
+        u, nit, why = self.model.hold(target, u0, label, self.options)
         if why is None and u is not None:
             why = self.model.check(u, label)
         if why is not None or u is None:
             return HeldState(False, why or "no state", target, None, nit)
         return HeldState(True, "converged", target, self.linearise(u, label), nit)
-
-    def _reach(self, u0, target, step, halvings: int):
-        """Newton with the centre at ``target`` from ``u0``; on failure, halfway first."""
-        start = u0.copy()
-        start[self.head] = target
-        sol = newton(self.system, start, step, self.options)
-        if sol.success:
-            return sol.x, sol.nit, None
-        if halvings == 0:
-            return None, sol.nit, sol.message
-        middle = 0.5 * (u0[self.head] + target)
-        u_mid, n1, why = self._reach(u0, middle, step, halvings - 1)
-        if why is not None or u_mid is None:
-            return None, sol.nit + n1, why
-        u, n2, why = self._reach(u_mid, target, step, halvings - 1)
-        return u, sol.nit + n1 + n2, why
 
     def linearise(self, u, label: float = 0.0) -> CapLinearisation:
         """The cap at a state (converged or not), linearised in the head centre: one

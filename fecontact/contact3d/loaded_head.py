@@ -21,7 +21,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..fe.assembly import DofMap
+from ..fe.assembly import DofMap, System
 from ..fe.contribution import Component, State
 from ..fe.loads import PointLoad
 from ..fe.materials3d import NeoHookean3D
@@ -57,6 +57,16 @@ SEAT_MARGIN_DEG = 15.0
 force points this far inside the rim: nearer the rim the head rides to where the cap stops
 holding it, and seating there costs tens of iterations to find the same failure (the None
 formulation's anterior raise: 20 minutes)."""
+HOLD_MAX_ITER = 12
+"""Newton iterations of one solve with the head centre held: a centre moved by a fraction
+of a millimetre from a converged state converges in 2 to 4, one seated from rest in 3 to 5."""
+HOLD_SUBSTEPS = 4
+"""How many times a move of the held centre that Newton cannot make at once is halved."""
+PROBE_MM = 0.1
+"""The indentation along the glenoid's axis at which the cap is first held (once per model):
+a load's seating depth is scaled from the axial load there as the square root of the load
+(a thin layer under a sphere carries a load close to quadratic in the indentation: 32, 140
+and 572 N at 0.05, 0.1 and 0.2 mm on the thoracoscapular subject's 2 mm mesh)."""
 
 
 @dataclass(frozen=True)
@@ -174,6 +184,8 @@ class LoadedHead(FEModel):
                                   min_increment=MIN_INCREMENT_FRACTION * dt,
                                   limit_increment=LIMIT_INCREMENT_FRACTION * dt, linear_solver=params.linear_solver)
         self._failures: dict[int, str] = {}
+        self._held_system: System | None = None
+        self._probed: tuple[np.ndarray, float] | None = None
         self._rim_azimuth, self._rim_deg = self._rim_angles()
         super().__init__(ctx, [CentreLoad(), self.cartilage, HeadRelease()], settings)
 
@@ -320,8 +332,24 @@ class LoadedHead(FEModel):
 
     def _angle_and_rim(self, k: int) -> tuple[float, float]:
         """Frame k's force: its angle from the glenoid's axis and the rim's in its azimuth (deg)."""
+        return self.angle_and_rim(self.loads[k])
+
+    def angle_and_rim(self, load) -> tuple[float, float]:
+        """A load's angle from the glenoid's axis and the rim's in its azimuth, seen from the
+        head centre at rest.
+
+        Parameters
+        ----------
+        load : array_like, shape (3,)
+            The pull on the head (N, the cap's frame; not zero).
+
+        Returns
+        -------
+        angle, rim : float
+            In degrees.
+        """
         f = self.surface.frame
-        d = self.loads[k] / np.linalg.norm(self.loads[k])
+        d = np.asarray(load, dtype=float) / np.linalg.norm(load)
         az = np.arctan2(d @ f[1], d @ f[0])
         limit = float(np.interp(az, self._rim_azimuth, self._rim_deg, period=2 * np.pi))
         return float(np.degrees(np.arccos(np.clip(-(d @ f[2]), -1.0, 1.0)))), limit
@@ -414,9 +442,135 @@ class LoadedHead(FEModel):
                                failed_at=None if first is None else float(self.times[first]))
 
     def _seat_at(self, k: int):
-        """The head released into contact at frame k: (state, iterations, why it failed)."""
-        u, its, why = self.seat(float(self.times[k]), self._seating())
-        return u, its, None if why is None else f"{why}{self._rim_reason(k)}"
+        """The head seated at frame k: held where the load seats it and freed, else released
+        into contact by the holding spring (``FEModel.seat``): (state, iterations, why it
+        failed)."""
+        t = float(self.times[k])
+        u, its, why = self._seat_held(k)
+        if why is None:
+            return u, its, None
+        u, more, why = self.seat(t, self._seating())
+        return u, its + more, None if why is None else f"{why}{self._rim_reason(k)}"
+
+    def _seat_held(self, k: int):
+        """Frame k from the cap held with the head at ``seat_centre``: Newton with the head
+        freed (state, iterations, why it failed)."""
+        t = float(self.times[k])
+        centre = self.seat_centre(self.loads[k])
+        if centre is None:
+            return None, 0, "the cap cannot be held on its axis"
+        u, its, why = self.hold(centre, self._probed[0] if self._probed else self.rest(), t)
+        if u is None:
+            return None, its, why
+        sol = newton(self.system, u, self.step(t), self.solver.newton())
+        why = self.check(sol.x, t) if sol.success else sol.message
+        return (sol.x if why is None else None), its + sol.nit, why
+
+    # -- the head held --------------------------------------------------------------------
+    @property
+    def held_system(self) -> System:
+        """The model with the head centre's unknowns fixed (built once).
+
+        Returns
+        -------
+        System
+            The system over the same components.
+        """
+        if self._held_system is None:
+            self._held_system = self.with_fixed(self.head_dofs)
+        return self._held_system
+
+    def rest(self) -> np.ndarray:
+        """The undeformed state with the head at rest, touching the cap's middle.
+
+        Returns
+        -------
+        numpy.ndarray
+            Zeros, all unknowns.
+        """
+        return np.zeros(self.dofmap.size)
+
+    def hold(self, centre, u0, label: float = 0.0, options: NewtonOptions | None = None):
+        """The cartilage with the head centre at ``centre``, by Newton from the state ``u0``;
+        a move Newton cannot make at once is made in halves (up to ``HOLD_SUBSTEPS`` times).
+
+        Parameters
+        ----------
+        centre : array_like, shape (3,)
+            The head centre (mm, the cap's frame).
+        u0 : numpy.ndarray
+            The start state, all unknowns.
+        label : float, optional
+            The time, in s, of the step the parts see (default 0).
+        options : NewtonOptions, optional
+            Default: the model's tolerance and ``HOLD_MAX_ITER`` iterations.
+
+        Returns
+        -------
+        u : numpy.ndarray or None
+            The converged state (None where Newton failed).
+        nit : int
+            Newton iterations spent.
+        why : str or None
+            Why it failed, or None.
+        """
+        options = options or NewtonOptions(atol=self.solver.atol, max_iter=HOLD_MAX_ITER)
+        step = HeadLoad(float(label), np.zeros(3))
+        return self._reach(np.asarray(u0, dtype=float), np.asarray(centre, dtype=float), step, options,
+                           HOLD_SUBSTEPS)
+
+    def _reach(self, u0, target, step, options, halvings: int):
+        """Newton with the centre at ``target`` from ``u0``; on failure, halfway first."""
+        start = u0.copy()
+        start[self.head_dofs] = target
+        sol = newton(self.held_system, start, step, options)
+        if sol.success:
+            return sol.x, sol.nit, None
+        if halvings == 0:
+            return None, sol.nit, sol.message
+        middle = 0.5 * (u0[self.head_dofs] + target)
+        u_mid, n1, why = self._reach(u0, middle, step, options, halvings - 1)
+        if why is not None or u_mid is None:
+            return None, sol.nit + n1, why
+        u, n2, why = self._reach(u_mid, target, step, options, halvings - 1)
+        return u, sol.nit + n1 + n2, why
+
+    def seat_centre(self, load) -> np.ndarray | None:
+        """Where a load seats the head, by the cap's geometry: touching the articular sphere
+        where the load's line from the articular centre meets it, indented along the load by
+        the depth at which the cap carries it (``PROBE_MM``).
+
+        Parameters
+        ----------
+        load : array_like, shape (3,)
+            The pull on the head (N, the cap's frame; not zero).
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,) or None
+            The head centre (mm), or None where the cap cannot be held at the probe.
+        """
+        probe = self._probe()
+        if probe is None:
+            return None
+        load = np.asarray(load, dtype=float)
+        size = float(np.linalg.norm(load))
+        depth = PROBE_MM * np.sqrt(size / probe[1])
+        cap = self.params.cap
+        return cap.articular_centre() + (cap.articular_radius_mm - cap.head_radius_mm + depth) * load / size
+
+    def _probe(self) -> tuple[np.ndarray, float] | None:
+        """The cap held ``PROBE_MM`` deep on the glenoid's axis: (state, axial load in N)."""
+        if self._probed is None:
+            axis = self.surface.frame[2]
+            u, _, why = self.hold(-PROBE_MM * axis, self.rest())
+            if u is None or why is not None:
+                return None
+            load = -float(self.held_system.residual(u, HeadLoad(0.0, np.zeros(3)))[self.head_dofs] @ axis)
+            if load <= 0.0:
+                return None
+            self._probed = (u, load)
+        return self._probed
 
     def _direct(self, k: int, last):
         """Newton on frame k straight from the last converged state ``last`` (u, time)."""
@@ -430,7 +584,9 @@ class LoadedHead(FEModel):
     def _rim_reason(self, k: int) -> str:
         """Where frame k's force points on the glenoid face (which rim it drives the head to)."""
         s, a = self.loads[k] @ self.surface.frame[0], self.loads[k] @ self.surface.frame[1]
-        return f" (the force's shear points {rim_name(s, a)}, {shear_direction_deg(s, a):.0f} deg)"
+        angle, limit = self._angle_and_rim(k)
+        return (f" (the force's shear points {rim_name(s, a)}, {shear_direction_deg(s, a):.0f} deg; the force "
+                f"{angle:.0f} deg from the glenoid's axis, the rim at {limit:.0f} deg there)")
 
 
 def shear_direction_deg(superior, anterior) -> np.ndarray:

@@ -166,7 +166,7 @@ _COLUMNS = [
     Column("max_F_GH_difference_pct", "%", "largest |F_GH FE / F_GH rigid - 1|"),
     Column("wall_s", "s", "wall time of the run"),
     Column("task", "1", "Orthoload S8R task: lateral, anterior or posterior raise"),
-    Column("u", "1", "penalty weight of the formulation"),
+    Column("u", "1", "penalty weight of the formulation (contact: the weight on the head's translation, per mm^2)"),
     Column("scale", "1", "perimeter scale of the formulation"),
     Column("frames", "1", "frames of the task"),
     Column("solved", "1", "frames with a solution"),

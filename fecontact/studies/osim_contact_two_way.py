@@ -50,7 +50,7 @@ from ..contact3d.cap_geometry import CapGeometry
 from ..contact3d.cap_mesh import cap_mesh
 from ..contact3d.cap_part import CapSurface
 from ..contact3d.held_head import CapLinearisation, HeldHead
-from ..contact3d.loaded_head import HeadLoad, LoadedHead, LoadedHeadSweep
+from ..contact3d.loaded_head import SEAT_MARGIN_DEG, HeadLoad, LoadedHead, LoadedHeadSweep
 from ..contact3d.parameters import Contact3DParameters
 from ..core.columns import OSIM_CONTACT
 from ..result import Status
@@ -93,8 +93,10 @@ def two_way_cap() -> Contact3DParameters:
         The parameters.
     """
     return Contact3DParameters(cap=CapGeometry(mesh_size_mm=MESH_MM))
+
+
 COLD_COMPRESSION_N = 50.0
-"""The least compression a frame without a converged predecessor is seated under."""
+"""The least compression a frame without a converged predecessor is started under."""
 
 
 @dataclass
@@ -253,8 +255,10 @@ class CartilageStability:
         self._last: CapLinearisation | None = None
 
     def cold(self, prob: FrameProblem, label: float) -> CapLinearisation | None:
-        """The cap of a frame without a converged predecessor: the head seated under the
-        compression of the frame's unconstrained (None) force, along the glenoid's axis.
+        """The cap of a frame without a converged predecessor: the head held where the
+        frame's unconstrained (None) force seats it (``LoadedHead.seat_centre``), or on the
+        glenoid's axis under its compression where that force points less than
+        ``SEAT_MARGIN_DEG`` inside the rim.
 
         Parameters
         ----------
@@ -266,15 +270,18 @@ class CartilageStability:
         Returns
         -------
         CapLinearisation or None
-            The cap there (None where the recruitment or the cap has no solution).
+            The cap there (None where the cap has no solution).
         """
         free = solve_frame(prob, RECRUITMENT, path="convex")
         compression = max(float(free.compression), COLD_COMPRESSION_N) if free.success else COLD_COMPRESSION_N
         load = -compression * self.frame[2]
-        seated = LoadedHead(self.params, [0.0, 1.0], np.array([0.5 * load, load]), cap=self.surface).solve()
-        if not seated.success:
-            return None
-        return self.held.linearise(seated.states[-1], label)
+        if free.success:
+            L0, Lx = load_map(prob, self.frame)
+            angle, rim = self.model.angle_and_rim(L0 + Lx @ free.x)
+            if angle <= rim - SEAT_MARGIN_DEG:
+                load = L0 + Lx @ free.x
+        centre = self.model.seat_centre(load)
+        return None if centre is None else self.held.solve(centre, None, label).linearisation
 
     def solve(self, prob: FrameProblem, label: float) -> ContactFrame:
         """One frame, from the last converged one's cap (or cold).

@@ -278,15 +278,18 @@ def one_way(table: dict, head_radius_mm: float, on_frame=None):
 
 
 def _cartilage_runs(maps, head_radius_mm, names, none_table):
-    """(label, table, response) of the cartilage's rows: two-way and one-way (under None)."""
-    from .osim_contact_two_way import recruit_with_cartilage
+    """(label, u, table, response) of the cartilage's rows: two-way (u the coupling's weight)
+    and one-way (under None, no weight)."""
+    from .osim_contact_two_way import CouplingSettings, recruit_with_cartilage
 
     if CARTILAGE in names:
-        res = recruit_with_cartilage(maps, Stability("none"), BODY_WEIGHT_N, head_radius_mm, RESERVE_RULE)
-        yield CARTILAGE, res.table(), res.parts["cartilage"]
+        settings = CouplingSettings()
+        res = recruit_with_cartilage(maps, Stability("none"), BODY_WEIGHT_N, head_radius_mm, RESERVE_RULE,
+                                     settings=settings)
+        yield CARTILAGE, settings.u, res.table(), res.parts["cartilage"]
     if ONE_WAY in names:
         table = none_table()
-        yield (ONE_WAY, *one_way(table, head_radius_mm))
+        yield (ONE_WAY, np.nan, *one_way(table, head_radius_mm))
 
 
 def _study_task(task: str, maps: MotionMaps, meas, published_of, sensitivity: bool, names, head_radius_mm,
@@ -295,9 +298,9 @@ def _study_task(task: str, maps: MotionMaps, meas, published_of, sensitivity: bo
     rows: list[dict] = []
     tables: dict[str, dict] = {}
 
-    def record(label: str, st: Stability, table: dict, t0: float, response=None, published=True):
-        row = {"task": task, "formulation": label if label in CARTILAGE_ROWS else st.name, "u": st.u,
-               "scale": st.scale}
+    def record(label: str, st: Stability, table: dict, t0: float, response=None, published=True, u=None):
+        row = {"task": task, "formulation": label if label in CARTILAGE_ROWS else st.name,
+               "u": st.u if u is None else u, "scale": st.scale}
         row.update(in_vivo(table, meas, BODY_WEIGHT_N))
         row["published_rmse_BW_pct"] = (PUBLISHED_RMSE_BW_PCT[task].get(st.name, np.nan)
                                         if published and label == st.name else np.nan)
@@ -319,8 +322,8 @@ def _study_task(task: str, maps: MotionMaps, meas, published_of, sensitivity: bo
         return tables.get("none") or recruit(maps, thoracoscapular_stability(Stability("none")), BODY_WEIGHT_N,
                                              RESERVE_RULE).table()
     t0 = time.perf_counter()
-    for label, table, response in _cartilage_runs(maps, head_radius_mm, names, none_table):
-        record(label, Stability("none"), table, t0, response, published=False)
+    for label, u, table, response in _cartilage_runs(maps, head_radius_mm, names, none_table):
+        record(label, Stability("none"), table, t0, response, published=False, u=u)
         t0 = time.perf_counter()
     return rows, tables
 
