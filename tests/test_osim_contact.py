@@ -160,3 +160,29 @@ def test_the_held_seat_finds_the_head_the_holding_spring_releases(loaded):
         want = model.loads[k]
         angle = np.degrees(np.arccos(carried @ want / np.linalg.norm(carried) / np.linalg.norm(want)))
         assert angle < 1.0 and abs(np.linalg.norm(carried) / np.linalg.norm(want) - 1.0) < 0.03
+
+
+def test_a_first_frame_near_the_rim_is_not_released_by_the_spring(monkeypatch):
+    """Without a converged frame before it, a frame whose force points less than 15 deg
+    inside the rim is only held where its load seats it (the spring's twelve stages would
+    spend seconds to find the same failure): a 42 deg superior force (rim at 45 deg) is
+    reported with that reason, and the 10 deg frame after it is seated by holding alone."""
+    params = subject_cap(RADIUS, COARSE)
+    from fecontact.contact3d.cap_mesh import cap_mesh
+    from fecontact.contact3d.cap_part import CapSurface
+
+    surface = CapSurface.from_cap(cap_mesh(params.cap))
+    angles = np.radians([42.0, 10.0])
+    f = surface.frame
+    loads = 400.0 * (-np.cos(angles)[:, None] * f[2] + np.sin(angles)[:, None] * f[0])
+    model = LoadedHead(params, [0.0, 0.02], loads, cap=surface)
+    assert not model.well_inside(0) and model.beyond_rim(0) is None and model.well_inside(1)
+
+    def spring(*args):
+        raise AssertionError("the holding spring was used")
+    monkeypatch.setattr(model, "seat", spring)
+    sweep = model.solve()
+    assert list(sweep.failures) == [0] and sweep.failures[0].startswith("seated where the load points")
+    assert "42 deg from the glenoid's axis, the rim at 45 deg there" in sweep.failures[0]
+    assert [r["time_s"] for r in sweep.rows] == [0.02]
+    assert sweep.rows[0]["contact_force_error"] < 1e-6

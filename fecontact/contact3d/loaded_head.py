@@ -54,14 +54,19 @@ R_a sin(10 deg) = 4.6 mm."""
 
 SEAT_MARGIN_DEG = 15.0
 """A frame Newton cannot reach from a far converged frame is seated afresh only where its
-force points this far inside the rim: nearer the rim the head rides to where the cap stops
-holding it, and seating there costs tens of iterations to find the same failure (the None
-formulation's anterior raise: 20 minutes)."""
+force points this far inside the rim, and a frame without a converged one before it is
+seated by the holding spring only there (it is first held where its load seats it): nearer
+the rim the head rides to where the cap stops holding it, and the spring's twelve stages
+cost tens of iterations to find the same failure (the None formulation's anterior raise: 20
+minutes, then 7 minutes on its first 56 frames)."""
 HOLD_MAX_ITER = 12
 """Newton iterations of one solve with the head centre held: a centre moved by a fraction
 of a millimetre from a converged state converges in 2 to 4, one seated from rest in 3 to 5."""
 HOLD_SUBSTEPS = 4
 """How many times a move of the held centre that Newton cannot make at once is halved."""
+SEAT_HALVINGS = 1
+"""How many times the move of a seat (from the probe to the load's seat centre) may be
+halved: a seat the cap cannot hold fails in at most three held solves."""
 PROBE_MM = 0.1
 """The indentation along the glenoid's axis at which the cap is first held (once per model):
 a load's seating depth is scaled from the axial load there as the square root of the load
@@ -376,7 +381,9 @@ class LoadedHead(FEModel):
         Newton straight from the last converged frame (forces a cap cannot hold come in
         runs: the march's cut-backs would spend minutes on each), then, where that fails and
         the force points well inside the rim (``well_inside``), by seating the head afresh
-        under it; the march resumes at the first that converges.
+        under it; the march resumes at the first that converges. A frame is seated by
+        holding the head where its load seats it (``seat_centre``) and freeing it, else by
+        the holding spring, the latter only where the force points well inside the rim.
 
         Parameters
         ----------
@@ -401,7 +408,8 @@ class LoadedHead(FEModel):
         while ahead:
             if last is None or direct:
                 k = ahead.pop(0)
-                u, its, why = self._seat_at(k) if last is None else self._direct(k, last)
+                u, its, why = (self._seat_at(k, spring=self.well_inside(k)) if last is None
+                               else self._direct(k, last))
                 if why is not None and last is not None and self.well_inside(k):   # too far from the last
                     u, more, seated_why = self._seat_at(k)
                     its += more
@@ -441,14 +449,14 @@ class LoadedHead(FEModel):
                                states=states, key="time_s", failures=dict(sorted(failures.items())),
                                failed_at=None if first is None else float(self.times[first]))
 
-    def _seat_at(self, k: int):
-        """The head seated at frame k: held where the load seats it and freed, else released
-        into contact by the holding spring (``FEModel.seat``): (state, iterations, why it
-        failed)."""
+    def _seat_at(self, k: int, spring: bool = True):
+        """The head seated at frame k: held where the load seats it and freed, else (with
+        ``spring``) released into contact by the holding spring (``FEModel.seat``): (state,
+        iterations, why it failed)."""
         t = float(self.times[k])
         u, its, why = self._seat_held(k)
-        if why is None:
-            return u, its, None
+        if why is None or not spring:
+            return u, its, None if why is None else f"seated where the load points: {why}{self._rim_reason(k)}"
         u, more, why = self.seat(t, self._seating())
         return u, its + more, None if why is None else f"{why}{self._rim_reason(k)}"
 
@@ -459,7 +467,8 @@ class LoadedHead(FEModel):
         centre = self.seat_centre(self.loads[k])
         if centre is None:
             return None, 0, "the cap cannot be held on its axis"
-        u, its, why = self.hold(centre, self._probed[0] if self._probed else self.rest(), t)
+        u, its, why = self.hold(centre, self._probed[0] if self._probed else self.rest(), t,
+                                halvings=SEAT_HALVINGS)
         if u is None:
             return None, its, why
         sol = newton(self.system, u, self.step(t), self.solver.newton())
@@ -490,7 +499,8 @@ class LoadedHead(FEModel):
         """
         return np.zeros(self.dofmap.size)
 
-    def hold(self, centre, u0, label: float = 0.0, options: NewtonOptions | None = None):
+    def hold(self, centre, u0, label: float = 0.0, options: NewtonOptions | None = None,
+             halvings: int = HOLD_SUBSTEPS):
         """The cartilage with the head centre at ``centre``, by Newton from the state ``u0``;
         a move Newton cannot make at once is made in halves (up to ``HOLD_SUBSTEPS`` times).
 
@@ -504,6 +514,8 @@ class LoadedHead(FEModel):
             The time, in s, of the step the parts see (default 0).
         options : NewtonOptions, optional
             Default: the model's tolerance and ``HOLD_MAX_ITER`` iterations.
+        halvings : int, optional
+            How many times a move may be halved (default ``HOLD_SUBSTEPS``).
 
         Returns
         -------
@@ -517,7 +529,7 @@ class LoadedHead(FEModel):
         options = options or NewtonOptions(atol=self.solver.atol, max_iter=HOLD_MAX_ITER)
         step = HeadLoad(float(label), np.zeros(3))
         return self._reach(np.asarray(u0, dtype=float), np.asarray(centre, dtype=float), step, options,
-                           HOLD_SUBSTEPS)
+                           halvings)
 
     def _reach(self, u0, target, step, options, halvings: int):
         """Newton with the centre at ``target`` from ``u0``; on failure, halfway first."""
