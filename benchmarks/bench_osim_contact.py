@@ -5,6 +5,7 @@ warm frame, the slowest, linearisations per frame and the whole raise), against 
 0.5 s per one-way frame, 2 s cold and 1 s warm per two-way frame, 4 min per 201-frame raise.
 
 Run: OPENBLAS_NUM_THREADS=1 python benchmarks/bench_osim_contact.py [--task lateral] [--frames N]
+     [--coupling one-way|two-way|both]
 (needs the maps of the task in the cache: ``fecontact recruit --model thoracoscapular --task T``
 builds them)
 """
@@ -75,11 +76,14 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--task", default="lateral")
     ap.add_argument("--frames", type=int, default=None, help="the first N frames only")
+    ap.add_argument("--coupling", choices=("one-way", "two-way", "both"), default="both")
     args = ap.parse_args()
     maps = maps_of(args.task, args.frames)
     radius = head_radius_mm(model_path(args.task))
-    two_way(maps, radius)
-    one_way(maps, radius)
+    if args.coupling != "one-way":
+        two_way(maps, radius)
+    if args.coupling != "two-way":
+        one_way(maps, radius)
 
 
 if __name__ == "__main__":

@@ -53,17 +53,19 @@ R_a sin(10 deg) = 4.6 mm."""
 
 
 SEAT_MARGIN_DEG = 15.0
-"""A frame Newton cannot reach from a far converged frame is seated afresh only where its
-force points this far inside the rim, and a frame without a converged one before it is
-seated by the holding spring only there (it is first held where its load seats it): nearer
-the rim the head rides to where the cap stops holding it, and the spring's twelve stages
-cost tens of iterations to find the same failure (the None formulation's anterior raise: 20
-minutes, then 7 minutes on its first 56 frames)."""
+"""A frame Newton cannot reach from a far converged frame is seated afresh (held where its
+load seats it) only where its force points this far inside the rim, and a frame without a
+converged one before it is released by the holding spring only there: nearer the rim the
+head rides to where the cap stops holding it, and seating there found the same failures at
+a cost (the None formulation's lateral raise: 23 s more for no frame; the spring's twelve
+stages on the anterior raise: 20 minutes, then 7 minutes on its first 56 frames)."""
 HOLD_MAX_ITER = 12
 """Newton iterations of one solve with the head centre held: a centre moved by a fraction
 of a millimetre from a converged state converges in 2 to 4, one seated from rest in 3 to 5."""
 HOLD_SUBSTEPS = 4
 """How many times a move of the held centre that Newton cannot make at once is halved."""
+FAR_BACKTRACKS = 2
+"""Line-search halvings per Newton step of a frame tried from far (``_far_attempt``)."""
 SEAT_HALVINGS = 1
 """How many times the move of a seat (from the probe to the load's seat centre) may be
 halved: a seat the cap cannot hold fails in at most three held solves."""
@@ -382,8 +384,9 @@ class LoadedHead(FEModel):
         runs: the march's cut-backs would spend minutes on each), then, where that fails and
         the force points well inside the rim (``well_inside``), by seating the head afresh
         under it; the march resumes at the first that converges. A frame is seated by
-        holding the head where its load seats it (``seat_centre``) and freeing it, else by
-        the holding spring, the latter only where the force points well inside the rim.
+        holding the head where its load seats it (``seat_centre``) and freeing it; the
+        holding spring is tried too only on a frame without a converged one before it whose
+        force points well inside the rim.
 
         Parameters
         ----------
@@ -411,7 +414,7 @@ class LoadedHead(FEModel):
                 u, its, why = (self._seat_at(k, spring=self.well_inside(k)) if last is None
                                else self._direct(k, last))
                 if why is not None and last is not None and self.well_inside(k):   # too far from the last
-                    u, more, seated_why = self._seat_at(k)
+                    u, more, seated_why = self._seat_at(k, spring=False)
                     its += more
                     why = None if seated_why is None else f"{why}; seated afresh: {seated_why}"
                 nit += its
@@ -471,7 +474,7 @@ class LoadedHead(FEModel):
                                 halvings=SEAT_HALVINGS)
         if u is None:
             return None, its, why
-        sol = newton(self.system, u, self.step(t), self.solver.newton())
+        sol = newton(self.system, u, self.step(t), self._far_attempt())
         why = self.check(sol.x, t) if sol.success else sol.message
         return (sol.x if why is None else None), its + sol.nit, why
 
@@ -587,11 +590,17 @@ class LoadedHead(FEModel):
     def _direct(self, k: int, last):
         """Newton on frame k straight from the last converged state ``last`` (u, time)."""
         t = float(self.times[k])
-        sol = newton(self.system, last[0], self.step(t), self.solver.newton())
+        sol = newton(self.system, last[0], self.step(t), self._far_attempt())
         why = self.check(sol.x, t) if sol.success else sol.message
         if why is None:
             return sol.x, sol.nit, None
         return None, sol.nit, f"no solution from the last converged frame ({last[1]:g} s): {why}{self._rim_reason(k)}"
+
+    def _far_attempt(self) -> NewtonOptions:
+        """Newton's settings for a frame tried from far (a far converged frame or a seat):
+        at most ``FAR_BACKTRACKS`` halvings per step, since every trial step assembles the
+        tangent and the frames the cap cannot hold spent most of their time there."""
+        return replace(self.solver.newton(), max_backtracks=FAR_BACKTRACKS)
 
     def _rim_reason(self, k: int) -> str:
         """Where frame k's force points on the glenoid face (which rim it drives the head to)."""
