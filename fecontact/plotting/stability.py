@@ -135,7 +135,8 @@ def plot_errors(rows, path) -> None:
 
 def _draw_errors(ax, rows) -> None:
     tasks = list(dict.fromkeys(r["task"] for r in rows))
-    base = [r for r in rows if r["u"] == 3.0 and r["scale"] == 1.0]
+    cartilage = (CARTILAGE, CARTILAGE_ONE_WAY)              # their u is the coupling's, not the penalty's
+    base = [r for r in rows if r["scale"] == 1.0 and (r["u"] == 3.0 or r["formulation"] in cartilage)]
     width = 0.8 / len(SHOWN)
     for j, name in enumerate(SHOWN):
         sel = [next((r for r in base if r["task"] == t and r["formulation"] == name), None) for t in tasks]
