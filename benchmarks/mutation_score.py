@@ -38,6 +38,7 @@ STUDY = ["tests/test_uncertainty.py", "tests/test_uncertainty_folder.py", "-m", 
 HOSTILE = ["tests/test_hardening2.py", "tests/test_result_folder.py"]
 FRAME = ["tests/test_stability.py::test_a_frame_without_a_solution_has_the_unknowns_of_a_solved_one"]
 TWO_WAY = ["tests/test_osim_contact_two_way.py", "-m", "not slow"]
+ONE_WAY = ["tests/test_osim_contact.py", "-m", "not slow"]
 
 # (name, file, the line as it is, the mutant, tests)
 MUTANTS = [
@@ -218,6 +219,14 @@ MUTANTS = [
      "fecontact/studies/osim_contact_two_way.py",
      "if gap <= self.settings.force_rtol and new.free_residual_N <= self.held.atol:",
      "if gap <= 1e-2:", TWO_WAY),
+    ("seat: the head seated at the articular sphere's centre (no mismatch)", "fecontact/contact3d/loaded_head.py",
+     "return cap.articular_centre() + (cap.articular_radius_mm - cap.head_radius_mm + depth) * load / size",
+     "return cap.articular_centre() + depth * load / size", ONE_WAY),
+    ("seat: the depth linear in the load", "fecontact/contact3d/loaded_head.py",
+     "depth = PROBE_MM * np.sqrt(size / probe[1])", "depth = PROBE_MM * size / probe[1]", ONE_WAY),
+    ("seat: the spring on every first frame", "fecontact/contact3d/loaded_head.py",
+     "u, its, why = (self._seat_at(k, spring=self.well_inside(k)) if last is None",
+     "u, its, why = (self._seat_at(k) if last is None", ONE_WAY),
     ("pardiso: right-hand sides in row-major order", "fecontact/fe/linear_solvers.py",
      "x = self._solver._call_pardiso(k, np.asfortranarray(b, dtype=float))",
      "x = self._solver._call_pardiso(k, np.ascontiguousarray(b, dtype=float))", SOLVERS),
