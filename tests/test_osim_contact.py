@@ -130,10 +130,10 @@ def test_a_force_beyond_the_rim_is_refused_from_its_direction(loaded):
         model.loads[0] = saved
 
 
-def test_only_frames_well_inside_the_rim_are_seated_afresh(loaded):
-    """The far-frame fallback seats the head only where the force points at least 15 deg
-    inside the rim: a 6 deg force yes; one pulling the head off, or twice as much shear as
-    compression, no."""
+def test_only_frames_well_inside_the_rim_are_released_by_the_spring(loaded):
+    """The holding spring is tried only where the force points at least 15 deg inside the
+    rim: a 6 deg force yes; one pulling the head off, or twice as much shear as compression,
+    no."""
     model, _, _ = loaded
     assert model.well_inside(0) and model.well_inside(5)
     assert not model.well_inside(3) and not model.well_inside(4)

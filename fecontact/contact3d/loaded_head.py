@@ -53,12 +53,11 @@ R_a sin(10 deg) = 4.6 mm."""
 
 
 SEAT_MARGIN_DEG = 15.0
-"""A frame Newton cannot reach from a far converged frame is seated afresh (held where its
-load seats it) only where its force points this far inside the rim, and a frame without a
-converged one before it is released by the holding spring only there: nearer the rim the
-head rides to where the cap stops holding it, and seating there found the same failures at
-a cost (the None formulation's lateral raise: 23 s more for no frame; the spring's twelve
-stages on the anterior raise: 20 minutes, then 7 minutes on its first 56 frames)."""
+"""A frame without a converged one before it is released by the holding spring (after the
+held seat failed) only where its force points this far inside the rim: nearer the rim the
+head rides to where the cap stops holding it, and the spring's twelve stages found the same
+failures at a cost (the None formulation's anterior raise: 20 minutes, then 7 minutes on
+its first 56 frames)."""
 HOLD_MAX_ITER = 12
 """Newton iterations of one solve with the head centre held: a centre moved by a fraction
 of a millimetre from a converged state converges in 2 to 4, one seated from rest in 3 to 5."""
@@ -320,7 +319,7 @@ class LoadedHead(FEModel):
     def well_inside(self, k: int) -> bool:
         """Whether frame k's force points well inside the rim: its line through the head
         centre at rest meets the articular sphere at least ``SEAT_MARGIN_DEG`` inside the rim
-        (the frames worth seating afresh when Newton cannot reach them from a far frame).
+        (the first frames worth releasing by the holding spring where the held seat fails).
 
         Parameters
         ----------
@@ -381,12 +380,11 @@ class LoadedHead(FEModel):
         """Every frame in turn, each from the last converged one. A frame without a solution
         is reported and left out of the load path; after one, each frame is first tried by
         Newton straight from the last converged frame (forces a cap cannot hold come in
-        runs: the march's cut-backs would spend minutes on each), then, where that fails and
-        the force points well inside the rim (``well_inside``), by seating the head afresh
-        under it; the march resumes at the first that converges. A frame is seated by
-        holding the head where its load seats it (``seat_centre``) and freeing it; the
-        holding spring is tried too only on a frame without a converged one before it whose
-        force points well inside the rim.
+        runs: the march's cut-backs would spend minutes on each), then, where that fails, by
+        seating the head afresh under it; the march resumes at the first that converges. A
+        frame is seated by holding the head where its load seats it (``seat_centre``) and
+        freeing it; the holding spring is tried too only on a frame without a converged one
+        before it whose force points well inside the rim (``well_inside``).
 
         Parameters
         ----------
@@ -413,7 +411,7 @@ class LoadedHead(FEModel):
                 k = ahead.pop(0)
                 u, its, why = (self._seat_at(k, spring=self.well_inside(k)) if last is None
                                else self._direct(k, last))
-                if why is not None and last is not None and self.well_inside(k):   # too far from the last
+                if why is not None and last is not None:      # too far from the last: held where it seats
                     u, more, seated_why = self._seat_at(k, spring=False)
                     its += more
                     why = None if seated_why is None else f"{why}; seated afresh: {seated_why}"
