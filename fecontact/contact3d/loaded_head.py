@@ -465,11 +465,10 @@ class LoadedHead(FEModel):
         """Frame k from the cap held with the head at ``seat_centre``: Newton with the head
         freed (state, iterations, why it failed)."""
         t = float(self.times[k])
-        centre = self.seat_centre(self.loads[k])
-        if centre is None:
+        probe, centre = self._probe(), self.seat_centre(self.loads[k])
+        if probe is None or centre is None:
             return None, 0, "the cap cannot be held on its axis"
-        u, its, why = self.hold(centre, self._probed[0] if self._probed else self.rest(), t,
-                                halvings=SEAT_HALVINGS)
+        u, its, why = self.hold(centre, probe[0], t, halvings=SEAT_HALVINGS)
         if u is None:
             return None, its, why
         sol = newton(self.system, u, self.step(t), self._far_attempt())
@@ -503,7 +502,7 @@ class LoadedHead(FEModel):
     def hold(self, centre, u0, label: float = 0.0, options: NewtonOptions | None = None,
              halvings: int = HOLD_SUBSTEPS):
         """The cartilage with the head centre at ``centre``, by Newton from the state ``u0``;
-        a move Newton cannot make at once is made in halves (up to ``HOLD_SUBSTEPS`` times).
+        a move Newton cannot make at once is made in halves (up to ``halvings`` times).
 
         Parameters
         ----------

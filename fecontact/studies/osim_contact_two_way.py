@@ -254,7 +254,7 @@ class CartilageStability:
         self.head_radius_mm = float(head_radius_mm)
         self._last: CapLinearisation | None = None
 
-    def cold(self, prob: FrameProblem, label: float) -> CapLinearisation | None:
+    def cold(self, prob: FrameProblem, label: float, L0, Lx) -> CapLinearisation | None:
         """The cap of a frame without a converged predecessor: the head held where the
         frame's unconstrained (None) force seats it (``LoadedHead.seat_centre``), or on the
         glenoid's axis under its compression where that force points less than
@@ -266,6 +266,8 @@ class CartilageStability:
             The frame's recruitment problem.
         label : float
             The frame's time, in s.
+        L0, Lx : numpy.ndarray
+            The frame's ``load_map``.
 
         Returns
         -------
@@ -276,10 +278,10 @@ class CartilageStability:
         compression = max(float(free.compression), COLD_COMPRESSION_N) if free.success else COLD_COMPRESSION_N
         load = -compression * self.frame[2]
         if free.success:
-            L0, Lx = load_map(prob, self.frame)
-            angle, rim = self.model.angle_and_rim(L0 + Lx @ free.x)
+            free_load = L0 + Lx @ free.x
+            angle, rim = self.model.angle_and_rim(free_load)
             if angle <= rim - SEAT_MARGIN_DEG:
-                load = L0 + Lx @ free.x
+                load = free_load
         centre = self.model.seat_centre(load)
         return None if centre is None else self.held.solve(centre, None, label).linearisation
 
@@ -306,7 +308,7 @@ class CartilageStability:
         """
         t0 = time.perf_counter()
         L0, Lx = load_map(prob, self.frame)
-        lin = self._last if self._last is not None else self.cold(prob, label)
+        lin = self._last if self._last is not None else self.cold(prob, label, L0, Lx)
         if lin is None:
             return self._failed(prob, t0, Status.NOT_CONVERGED, "the cap has no start state", 0, 0)
         trust, nit, why, last_gap = TRUST_MM, 0, "no linearisation converged", np.inf
