@@ -368,10 +368,31 @@ class StabilityRecruitment:
         p, motion = subject_parameters(), task_motion(self.task, self.every)
         table = run_stability_3d(p, motion, stability).table()
         row = compare(table, measured(self.task, motion.t), stability, p.body_weight_N)
-        solved = row["solved"] / max(row["frames"], 1)
-        return SampleOutput({}, {"rmse_BW_pct": row["rmse_BW_pct"], "peak_BW_pct": row["peak_BW_pct"],
-                                 "direction_rmse": row["direction_rmse"], "solved_fraction": solved},
-                            solved == 1.0, "" if solved == 1.0 else f"{row['frames'] - row['solved']} frames unsolved")
+        return solved_sample(row, {"rmse_BW_pct": row["rmse_BW_pct"], "peak_BW_pct": row["peak_BW_pct"],
+                                   "direction_rmse": row["direction_rmse"]})
+
+
+def solved_sample(row: dict, scalars: dict, extra: dict | None = None) -> SampleOutput:
+    """A recruitment sample's output: its scalars and the fraction of its frames solved.
+
+    Parameters
+    ----------
+    row : dict
+        The run's summary (``solved`` and ``frames``).
+    scalars : dict
+        The sample's scalars, before ``solved_fraction``.
+    extra : dict, optional
+        More scalars, after it.
+
+    Returns
+    -------
+    SampleOutput
+        ``scalars``, ``solved_fraction`` and ``extra``; converged when every frame is solved,
+        else saying how many are not.
+    """
+    solved = row["solved"] / max(row["frames"], 1)
+    return SampleOutput({}, {**scalars, "solved_fraction": solved, **(extra or {})}, solved == 1.0,
+                        "" if solved == 1.0 else f"{row['frames'] - row['solved']} frames unsolved")
 
 
 def against_in_vivo(row: dict, extra: dict | None = None) -> SampleOutput:
@@ -390,11 +411,8 @@ def against_in_vivo(row: dict, extra: dict | None = None) -> SampleOutput:
         ``rmse_BW_pct``, ``peak_BW_pct``, ``direction_error_deg``, ``solved_fraction`` and
         ``extra``; converged when every frame is solved.
     """
-    solved = row["solved"] / max(row["frames"], 1)
-    scalars = {"rmse_BW_pct": row["rmse_BW_pct"], "peak_BW_pct": row["peak_BW_pct"],
-               "direction_error_deg": row["direction_error_deg"], "solved_fraction": solved, **(extra or {})}
-    return SampleOutput({}, scalars, solved == 1.0,
-                        "" if solved == 1.0 else f"{row['frames'] - row['solved']} frames unsolved")
+    return solved_sample(row, {"rmse_BW_pct": row["rmse_BW_pct"], "peak_BW_pct": row["peak_BW_pct"],
+                               "direction_error_deg": row["direction_error_deg"]}, extra)
 
 
 class ThoracoscapularStability(StabilityRecruitment):
